@@ -161,7 +161,7 @@ class Waves(CaseState):
     surface layer of particles loosens: ``surface`` then reads a higher mean level.
     """
 
-    persistent = ("t", "eta", "eta_volume", "rest_column")
+    persistent = ("t", "eta", "eta_volume", "rest_column", "profile_eta", "profile_volume")
 
     def __init__(self, model):
         self.cfg = model.config
@@ -169,9 +169,14 @@ class Waves(CaseState):
         self.depth = model.layout.water_depth_m
         self.x0 = self.cfg.tank.x0_m
         self.gauges = [self.x0 + x for x in self.scene.gauges_x_m]
+        self.n_main = len(self.gauges)
+        # Profile gauges (every L/4) are kept out of the CSV: they feed the height-along-the-tank summary.
+        self.gauges += [self.x0 + x for x in self.scene.profile_gauges_x_m]
         self.t: list[float] = []
         self.eta: list[np.ndarray] = []
         self.eta_volume: list[np.ndarray] = []
+        self.profile_eta: list[np.ndarray] = []
+        self.profile_volume: list[np.ndarray] = []
         self.rest_column = None  # integral of C at each gauge in the still water of t = 0 (m)
 
     def extra_sample_times(self) -> list[float]:
@@ -185,9 +190,13 @@ class Waves(CaseState):
         if self.rest_column is None:
             self.rest_column = column.copy()
         volume = column - self.rest_column
+        surface, profile_surface = surface[:self.n_main], surface[self.n_main:]
+        volume, profile_volume = volume[:self.n_main], volume[self.n_main:]
         self.t.append(t)
         self.eta.append(surface)
         self.eta_volume.append(volume)
+        self.profile_eta.append(profile_surface)
+        self.profile_volume.append(profile_volume)
         row = {"t_s": t}
         row.update({f"eta_{i}_m": float(e) for i, e in enumerate(surface)})
         row.update({f"eta_volume_{i}_m": float(e) for i, e in enumerate(volume)})
@@ -239,7 +248,34 @@ class Waves(CaseState):
             out.update({"wavelength_m": float(2 * np.pi / k_meas), "wavelength_linear_m": sc.wavelength_m,
                         "wavelength_error": float(k_lin / k_meas - 1), "reflection": r,
                         "reflection_coefficient": r["reflection_coefficient"]})
+        out["profile"] = self._profile(t)
         return out
+
+    def _profile(self, t) -> dict:
+        """First- and second-harmonic heights along the tank, each gauge from its own arrival + 2 T.
+
+        A free second harmonic (first-order generation) beats with the bound one, so the 2 omega
+        height oscillates along the tank; with second-order generation it stays near the Stokes value.
+        """
+        from . import wave_analysis as wa
+
+        sc = self.scene
+        T = sc.period_s
+        eta, vol = np.array(self.profile_eta), np.array(self.profile_volume)
+        rows = {"x_m": [], "height_m": [], "height_volume_m": [], "second_harmonic_height_m": []}
+        for i, x in enumerate(sc.profile_gauges_x_m):
+            w = wa.whole_periods_window(t, T, sc.ramp_s + x / sc.group_velocity_m_s + 2 * T, t[-1] + 1e-9)
+            if w.sum() < 2 or (t[w][-1] - t[w][0]) < 2 * T - 1e-6 or np.isnan(eta[w, i]).any():
+                continue
+            fit, fit_v = wa.harmonic_fit(t[w], eta[w, i], T), wa.harmonic_fit(t[w], vol[w, i], T)
+            rows["x_m"].append(float(x))
+            rows["height_m"].append(float(2 * abs(fit[1][0])))
+            rows["height_volume_m"].append(float(2 * abs(fit_v[1][0])))
+            rows["second_harmonic_height_m"].append(float(2 * abs(fit[1][1])))
+        k, d, H = 2 * np.pi / sc.wavelength_m, sc.depth_m, sc.height_m
+        rows["stokes_second_harmonic_height_m"] = float(
+            2 * k * H**2 / 16 * np.cosh(k * d) * (2 + np.cosh(2 * k * d)) / np.sinh(k * d) ** 3)
+        return rows
 
 
     def _irregular_summary(self, t, eta, eta_v, t_arrive) -> dict:

@@ -16,6 +16,7 @@ import numpy as np
 from . import wave_theory as wt
 from .config import Config
 from .errors import ConfigError
+from .wavemaker_second_order import second_order_stroke
 
 EXPERIMENT_TANK_LENGTH_M = 16.7  # Wei et al. (2016) flume
 
@@ -37,6 +38,7 @@ class WaveScene:
     gauges_x_m: list[float]
     reflection_gauges: list[int]  # indices into gauges_x_m used for the reflection coefficient
     structure_gauge: int
+    profile_gauges_x_m: list[float]  # every L/4 from L/4 to the damping zone: height along the tank
     paddle_kind: str
     paddle_amplitudes: list[float]  # rad (flap) or m (piston), of sin(w t), sin(2 w t)
     paddle_omegas_rad_s: list[float]
@@ -109,22 +111,25 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
             amps = list(a / wt.piston_height_to_stroke(kd_i))
         omegas, phases = list(omegas_arr), list(phases_arr)
         generation = f"first-order JONSWAP ({w.components} components, gamma {w.gamma}, seed {w.seed}), {w.paddle}"
+    elif w.order == 2:
+        # Schaffer (1996) with 200 local modes: the 2 omega paddle motion that cancels the free wave.
+        second = second_order_stroke(H, T, d, w.paddle, g=g)
+        x_amps, phases = second.sine_series()
+        omegas = [omega, 2 * omega]
+        if w.paddle == "flap":  # the face is x = (z + d) tan(theta): X0 = d tan(theta)
+            amps = [math.atan(x_amps[0] / d), x_amps[1] / d]
+        else:
+            amps = x_amps
+        generation = (f"second-order {w.paddle} (Schaffer 1996, 200 local modes; an uncorrected paddle "
+                      f"would add a {second.free_wave_amplitude_uncorrected_m * 1000:.1f} mm free 2nd harmonic)")
     elif w.paddle == "flap":
-        if w.order == 2:
-            raise ConfigError("waves.order", "second-order flap generation (Schaffer 1996) is not implemented yet; "
-                                             "use waves.order=1 or waves.paddle=piston")
         stroke = H / float(wt.flap_height_to_stroke(kd))
         amps, omegas = [math.atan(stroke / (2 * d))], [omega]
         generation = "first-order flap (Biesel transfer function), hinge at the bed"
     else:
-        if w.order == 2:
-            stroke, s2 = wt.madsen_piston_second_order(H, T, d, g)
-            amps, omegas = [stroke / 2, s2 / 2], [omega, 2 * omega]
-            generation = "second-order piston (Madsen 1971)"
-        else:
-            stroke = H / float(wt.piston_height_to_stroke(kd))
-            amps, omegas = [stroke / 2], [omega]
-            generation = "first-order piston (Biesel transfer function)"
+        stroke = H / float(wt.piston_height_to_stroke(kd))
+        amps, omegas = [stroke / 2], [omega]
+        generation = "first-order piston (Biesel transfer function)"
 
     height = max(cfg.tank.height_m, d + 3 * H)
     resolved = _replace(
@@ -140,7 +145,9 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         energy_flux_w_m=float(wt.energy_flux(H, T, d, cfg.sph.rho0_kg_m3, g)),
         tank_length_m=length, dp_m=dp, structure_x_m=x_struct, damping_start_x_m=damp_start,
         damping_length_m=damp_len, gauges_x_m=gauges, reflection_gauges=reflection,
-        structure_gauge=structure_gauge, paddle_kind=w.paddle, paddle_amplitudes=amps,
+        structure_gauge=structure_gauge,
+        profile_gauges_x_m=[float(x) for x in np.arange(0.25 * L, damp_start - 1e-9, 0.25 * L)],
+        paddle_kind=w.paddle, paddle_amplitudes=amps,
         paddle_omegas_rad_s=omegas, ramp_s=w.ramp_periods * T,
         paddle_phases_rad=phases if phases is not None else [0.0] * len(amps), generation=generation,
         validity_warnings=validity.warnings)

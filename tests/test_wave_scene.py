@@ -29,12 +29,17 @@ def test_wei_flume_keeps_its_length_and_warns():
     assert any("Ursell" in w for w in sc.validity_warnings)
 
 
-def test_second_order_piston_and_unsupported_flap():
-    cfg, sc = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["waves.paddle=piston", "waves.order=2"]))
+@pytest.mark.parametrize("paddle", ["piston", "flap"])
+def test_second_order_paddle_signal(paddle):
+    """Order 2 adds a 2 omega harmonic: the Schaffer (1996) stroke, as an angle for the flap."""
+    from solver.wavemaker_second_order import second_order_stroke
+
+    cfg, sc = resolve_wave_scene(load_config("configs/paper/wc4.yaml", [f"waves.paddle={paddle}", "waves.order=2"]))
     assert len(sc.paddle_amplitudes) == 2 and sc.paddle_omegas_rad_s[1] == pytest.approx(2 * sc.paddle_omegas_rad_s[0])
-    with pytest.raises(ConfigError) as info:
-        resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["waves.order=2"]))
-    assert info.value.field == "waves.order"
+    ref = second_order_stroke(sc.height_m, sc.period_s, sc.depth_m, paddle)
+    scale = sc.depth_m if paddle == "flap" else 1.0  # flap: X0 = d tan(theta)
+    assert sc.paddle_amplitudes[1] * scale == pytest.approx(abs(ref.xi2), rel=1e-12)
+    assert "Schaffer" in sc.generation
 
 
 def test_gauges_outside_the_tank_are_rejected():
@@ -47,7 +52,7 @@ def test_jonswap_paddle_signal_reproduces_the_sea():
     """Each component's paddle amplitude, through the linear transfer function, gives back its wave."""
     import numpy as np
 
-    cfg, sc = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["waves.kind=jonswap", "waves.components=48",
+    cfg, sc = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["waves.kind=jonswap", "waves.order=1", "waves.components=48",
                                                                         "waves.seed=3"]))
     assert len(sc.paddle_amplitudes) == 48 and "JONSWAP" in sc.generation
     a, w, ph = wt.jonswap_components(sc.height_m, sc.period_s, 3.3, 48, 3)

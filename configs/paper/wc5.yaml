@@ -8,7 +8,7 @@ tank:
 waves:
   height_m: 0.162
   period_s: 1.9
-  order: 1             # the flap's second-order correction (Schaffer 1996) is not implemented yet
+  order: 2             # second-order flap signal (Schaffer 1996): no free second harmonic
   paddle: flap
   sizing: sized        # 'experiment' keeps the 16.7 m flume of Wei et al. (2016)
   height_over_dp: 15   # provisional default resolution (H/dp); see benchmarks/RESULTS.md

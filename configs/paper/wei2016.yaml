@@ -8,7 +8,7 @@ tank:
 waves:
   height_m: 0.10
   period_s: 1.9
-  order: 1
+  order: 2             # second-order flap signal (Schaffer 1996), although beyond its Ursell range
   paddle: flap
   sizing: experiment
   height_over_dp: 15

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import wave_theory as wt
 
 DATA_DIR = Path(__file__).parent / "data"
 
@@ -248,7 +249,13 @@ class Waves(CaseState):
             out.update({"wavelength_m": float(2 * np.pi / k_meas), "wavelength_linear_m": sc.wavelength_m,
                         "wavelength_error": float(k_lin / k_meas - 1), "reflection": r,
                         "reflection_coefficient": r["reflection_coefficient"]})
-        out["profile"] = self._profile(t)
+        prof = out["profile"] = self._profile(t)
+        L_stokes = wt.stokes_wavelength(sc.height_m, T, sc.depth_m, self.cfg.sph.gravity_m_s2)
+        L_open = wt.stokes_wavelength(sc.height_m, T, sc.depth_m, self.cfg.sph.gravity_m_s2, closed_flume=False)
+        out["wavelength_stokes_m"] = {"closed_flume": L_stokes, "no_return_current": L_open}
+        if "wavelength_m" in prof:
+            out["wavelength_profile_m"] = prof["wavelength_m"]
+            out["wavelength_profile_error"] = prof["wavelength_m"] / sc.wavelength_m - 1
         return out
 
     def _profile(self, t) -> dict:
@@ -263,6 +270,7 @@ class Waves(CaseState):
         T = sc.period_s
         eta, vol = np.array(self.profile_eta), np.array(self.profile_volume)
         rows = {"x_m": [], "height_m": [], "height_volume_m": [], "second_harmonic_height_m": []}
+        first = []
         for i, x in enumerate(sc.profile_gauges_x_m):
             w = wa.whole_periods_window(t, T, sc.ramp_s + x / sc.group_velocity_m_s + 2 * T, t[-1] + 1e-9)
             if w.sum() < 2 or (t[w][-1] - t[w][0]) < 2 * T - 1e-6 or np.isnan(eta[w, i]).any():
@@ -272,9 +280,15 @@ class Waves(CaseState):
             rows["height_m"].append(float(2 * abs(fit[1][0])))
             rows["height_volume_m"].append(float(2 * abs(fit_v[1][0])))
             rows["second_harmonic_height_m"].append(float(2 * abs(fit[1][1])))
+            first.append(fit[1][0])
         k, d, H = 2 * np.pi / sc.wavelength_m, sc.depth_m, sc.height_m
         rows["stokes_second_harmonic_height_m"] = float(
             2 * k * H**2 / 16 * np.cosh(k * d) * (2 + np.cosh(2 * k * d)) / np.sinh(k * d) ** 3)
+        # Wavelength from the phase slope over every profile gauge from L/2 on (local modes have decayed).
+        far = [i for i, x in enumerate(rows["x_m"]) if x >= 0.5 * sc.wavelength_m - 1e-9]
+        if len(far) >= 3:
+            k_meas = wa.wavenumber_from_phase(np.array(rows["x_m"])[far], np.array(first)[far])
+            rows["wavelength_m"] = float(2 * np.pi / k_meas)
         return rows
 
 

@@ -92,6 +92,30 @@ def madsen_piston_second_order(height_m, period_s, depth_m, g: float = G) -> tup
     return stroke, 2 * s2_half
 
 
+def stokes_wavelength(height_m, period_s, depth_m, g: float = G, closed_flume: bool = True) -> float:
+    """Wavelength (m) with the amplitude dispersion of Stokes theory to O((ka)^2), Fenton (1985).
+
+    c sqrt(k/g) = C0 + (ka)^2 C2 with C0 = sqrt(tanh kd), C2 = C0 (2 + 7 S^2) / (4 (1 - S)^2),
+    S = sech 2kd, in the frame of zero Eulerian mean current. In a closed flume the wave's mass
+    flux E/c returns as a current -g H^2 / (8 c d) that the wave rides on (``closed_flume``).
+    Solved for k at the given period by fixed-point iteration.
+    """
+    omega = 2 * math.pi / period_s
+    k = float(wavenumber(period_s, depth_m, g))
+    a = height_m / 2
+    for _ in range(100):
+        kd = k * depth_m
+        S = 1 / math.cosh(2 * kd)
+        c0 = math.sqrt(math.tanh(kd))
+        c = math.sqrt(g / k) * (c0 + (k * a) ** 2 * c0 * (2 + 7 * S**2) / (4 * (1 - S) ** 2))
+        current = -g * height_m**2 / (8 * c * depth_m) if closed_flume else 0.0
+        k_new = omega / (c + current)
+        if abs(k_new - k) < 1e-13 * k:
+            break
+        k = 0.5 * (k + k_new)
+    return 2 * math.pi / k
+
+
 @dataclass
 class WaveValidity:
     steepness: float  # H / L

@@ -101,3 +101,14 @@ def test_jonswap_spectrum_and_components():
     hm0, tpeak = spectral_height(t, eta)
     assert hm0 == pytest.approx(4 * math.sqrt(np.sum(a**2) / 2), rel=1e-3)
     assert tpeak == pytest.approx(tp, rel=0.05)
+
+
+def test_stokes_wavelength_deep_water_limit():
+    # Deep water, no current: omega^2 = g k (1 + (ka)^2) (Stokes), so at a fixed period L = L0 (1 + (ka)^2).
+    T, d, H = 1.0, 50.0, 0.02
+    L0 = float(wt.wavelength(T, d))
+    ka = 2 * np.pi / L0 * H / 2
+    L = wt.stokes_wavelength(H, T, d, closed_flume=False)
+    assert L / L0 - 1 == pytest.approx(ka**2, rel=0.02)
+    assert wt.stokes_wavelength(H, T, d) < L  # the return current of a closed flume shortens it
+    assert wt.stokes_wavelength(1e-6, 1.8, 0.448) == pytest.approx(float(wt.wavelength(1.8, 0.448)), rel=1e-9)

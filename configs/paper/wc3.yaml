@@ -3,12 +3,14 @@
 # No structure yet: the wave is measured at the structure position, 2 wavelengths from the paddle.
 # Duration = ramp (2 T) + travel to the structure (2 L / c_g) + 2 T settling + 5 T measured.
 case: waves
+sph:
+  alpha_visc: 0.003    # wave decay over 1.5 L: 4.6 % at the paper's 0.01, 1.9 % at 0.003 (benchmarks/RESULTS.md)
 tank:
   water_depth_m: 0.448
 waves:
   height_m: 0.138
   period_s: 1.58
-  order: 2             # second-order flap signal (Schaffer 1996): no free second harmonic
+  order: 2             # second-order flap signal (Schaffer 1996)
   paddle: flap
   sizing: sized        # 'experiment' keeps the 16.7 m flume of Wei et al. (2016)
   height_over_dp: 15   # provisional default resolution (H/dp); see benchmarks/RESULTS.md

@@ -3,6 +3,8 @@
 # Its Ursell number H L^2 / d^3 = 35.1 lies beyond second-order Stokes theory (limit ~26):
 # the summary's wave_scene.validity_warnings says so. The flume is kept at its experimental length.
 case: waves
+sph:
+  alpha_visc: 0.003    # wave decay over 1.5 L: 4.6 % at the paper's 0.01, 1.9 % at 0.003 (benchmarks/RESULTS.md)
 tank:
   water_depth_m: 0.30
 waves:

@@ -83,6 +83,7 @@ class WavesConfig:
     components: int = spec(64, "-", "JONSWAP: number of frequency components (0.5 to 2.5 fp)", ge=1, le=1024)
     seed: int = spec(0, "-", "JONSWAP: seed of the random phases (same seed, same sea)", ge=0)
     order: int = spec(2, "-", "generation order: 1 linear, 2 second-order (Schaffer 1996, piston or flap; regular waves)", ge=1, le=2)
+    second_order_scale: float = spec(1.0, "-", "multiplies the 2 omega paddle correction of order 2 (1 = theory; see benchmarks/RESULTS.md)", ge=0, le=3)
     paddle: Literal["flap", "piston"] = spec("flap", "-", "wavemaker at the left wall: flap hinged at the bed, or piston")
     ramp_periods: float = spec(2.0, "periods", "smooth start of the paddle motion", ge=0)
     sizing: Literal["sized", "experiment", "fixed"] = spec(

@@ -115,6 +115,7 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         # Schaffer (1996) with 200 local modes: the 2 omega paddle motion that cancels the free wave.
         second = second_order_stroke(H, T, d, w.paddle, g=g)
         x_amps, phases = second.sine_series()
+        x_amps[1] *= w.second_order_scale
         omegas = [omega, 2 * omega]
         if w.paddle == "flap":  # the face is x = (z + d) tan(theta): X0 = d tan(theta)
             amps = [math.atan(x_amps[0] / d), x_amps[1] / d]

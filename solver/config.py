@@ -98,6 +98,33 @@ class WavesConfig:
     gauges_x_m: list[float] | None = spec(None, "m", "wave gauge positions from the paddle; null = the structure position plus a 3-gauge reflection array before the damping zone")
 
 
+FLAP_SHAPES = ("rectangular", "cylindrical", "elliptical", "diamond")
+
+
+@dataclass
+class FlapsConfig:
+    """Hinged OWSC flaps (paper Table 3). All per metre of flap width (2D)."""
+
+    count: int = spec(0, "-", "number of flaps (0 = empty wave tank)", ge=0, le=16)
+    shape: Literal["rectangular", "cylindrical", "elliptical", "diamond"] = spec(
+        "rectangular", "-", "cross-section of the moving part (see docs/flaps.md)")
+    x_m: list[float] | None = spec(None, "m", "hinge x of each flap from the paddle; null = the first at the structure position, the rest spacing_wavelengths apart")
+    spacing_wavelengths: float = spec(1.0, "L", "distance between neighbouring flaps (paper: 0.68, 1.0, 1.35)", gt=0)
+    hinge_height_m: float = spec(0.135, "m", "hinge height above the bed; a fixed base fills the bed to the hinge", gt=0)
+    length_m: float = spec(0.31, "m", "hinge to the top of the flap", gt=0)
+    thickness_m: float = spec(0.0875, "m", "thickness R of the rectangular, cylindrical and diamond flaps", gt=0)
+    ellipse_axis_m: float = spec(0.1, "m", "horizontal axis D of the elliptical flap", gt=0)
+    inertia_hinge_kg_m2: float | None = spec(None, "kg m^2/m", "moment of inertia about the hinge; null = the paper's Table 3 value of the shape", gt=0)
+    inertia_centre_kg_m2: float | None = spec(None, "kg m^2/m", "moment of inertia about the centre of mass; null = Table 3 (with the hinge value it fixes the mass)", gt=0)
+    mass_kg: float | None = spec(None, "kg/m", "flap mass; null = (I_hinge - I_centre) / (length/2)^2, centre of mass at half the length", gt=0)
+    angle_limit_rad: float | None = spec(None, "rad", "end stops at +/- this angle (inelastic); null = none", gt=0, lt=1.5)
+
+
+@dataclass
+class PtoConfig:
+    damping: list[float] = spec([20.0], "N m s/rad per m", "linear PTO damping nu of each flap (one value applies to all)")
+
+
 @dataclass
 class ChecksConfig:
     max_density_deviation: float = spec(0.1, "-", "fluid density outside rho0*(1 +/- this) stops the run as diverged", gt=0, lt=1)
@@ -130,6 +157,8 @@ class Config:
     sph: SphConfig = field(default_factory=SphConfig)
     paddle: PaddleConfig = field(default_factory=PaddleConfig)
     waves: WavesConfig = field(default_factory=WavesConfig)
+    flaps: FlapsConfig = field(default_factory=FlapsConfig)
+    pto: PtoConfig = field(default_factory=PtoConfig)
     checks: ChecksConfig = field(default_factory=ChecksConfig)
     settling: SettlingConfig = field(default_factory=SettlingConfig)
     run: RunConfig = field(default_factory=RunConfig)
@@ -149,6 +178,17 @@ class Config:
             raise ConfigError("run.output_interval_s", f"{self.run.output_interval_s} s exceeds run.duration_s={self.run.duration_s} s")
         if self.settling.duration_s >= self.run.duration_s:
             raise ConfigError("settling.duration_s", f"{self.settling.duration_s} s leaves nothing of run.duration_s={self.run.duration_s} s")
+        f = self.flaps
+        if any(v < 0 for v in self.pto.damping):
+            raise ConfigError("pto.damping", f"dampings must be >= 0 N m s/rad, got {self.pto.damping}")
+        if f.count and len(self.pto.damping) not in (1, f.count):
+            raise ConfigError("pto.damping", f"give one damping or one per flap ({f.count}), got {len(self.pto.damping)}")
+        if f.count and f.x_m is not None and len(f.x_m) != f.count:
+            raise ConfigError("flaps.x_m", f"{len(f.x_m)} positions for flaps.count={f.count}")
+        if f.count and (f.inertia_hinge_kg_m2 is None) != (f.inertia_centre_kg_m2 is None):
+            raise ConfigError("flaps.inertia_centre_kg_m2", "give both inertias (hinge and centre) or neither")
+        if f.count and f.inertia_hinge_kg_m2 is not None and f.mass_kg is None and f.inertia_hinge_kg_m2 <= f.inertia_centre_kg_m2:
+            raise ConfigError("flaps.inertia_hinge_kg_m2", "must exceed inertia_centre_kg_m2 (parallel-axis theorem)")
         if self.paddle.kind == "flap" and self.paddle.hinge_z_m >= t.height_m:
             raise ConfigError("paddle.hinge_z_m", "hinge lies above the tank walls")
         return self
@@ -187,9 +227,11 @@ def _coerce(value: Any, tp, path: str, meta: dict):
             raise ConfigError(path, f"must be one of {list(choices)}, got {value!r}")
         return value
     if origin is list:
+        (item_tp,) = typing.get_args(tp)
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and item_tp in (int, float):
+            value = [value]  # a single number stands for a one-item list (e.g. --set pto.damping=40)
         if not isinstance(value, list):
             raise ConfigError(path, f"must be a list, got {value!r}")
-        (item_tp,) = typing.get_args(tp)
         return [_coerce(v, item_tp, f"{path}[{i}]", meta) for i, v in enumerate(value)]
     if dataclasses.is_dataclass(tp):
         if not isinstance(value, dict):

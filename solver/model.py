@@ -46,6 +46,12 @@ class Model:
     # per body (all tanks together: body index = tank * bodies_per_tank + b)
     body_pivot: wp.array
     bodies_per_tank: int
+    # hinged bodies (flaps); zeros for prescribed bodies
+    body_inertia: wp.array  # kg m^2 per m, about the hinge
+    body_mass: wp.array  # kg per m
+    body_cg: wp.array  # vec2, centre of mass in the body frame (across, above the hinge), m
+    body_angle_limit: wp.array  # rad, 0 = no end stops
+    flap_bodies: tuple  # body indices (within a tank) of the flaps, in order from the paddle
 
     @property
     def n(self) -> int:
@@ -103,6 +109,10 @@ class State:
     body_angle: wp.array  # float64 per body (rad)
     body_lin_vel: wp.array  # vec2 per body (m/s)
     body_omega: wp.array  # float per body (rad/s)
+    body_angle0: wp.array  # float64, start-of-step angle of hinged bodies (rad)
+    body_omega0: wp.array  # float, start-of-step rate of hinged bodies (rad/s)
+    body_torque: wp.array  # float, fluid torque about the hinge at the last corrector (N m per m)
+    body_energy: wp.array  # float64, energy absorbed by the PTO since t = 0 (J per m)
 
 
 @dataclass
@@ -112,7 +122,8 @@ class Control:
     Prescribed body motion: signal(t) = ramp(t) * sum_k amp[b, k] sin(omega[b, k] t + phase[b, k]).
     """
 
-    motion_kind: wp.array  # int32 per body: 0 none, 1 piston, 2 flap
+    motion_kind: wp.array  # int32 per body: 0 none, 1 piston, 2 flap paddle, 3 hinged (dynamic)
+    pto_damping: wp.array  # float per body, N m s/rad per m (hinged bodies); .assign() to change it
     amp: wp.array  # (bodies, MAX_HARMONICS) m or rad
     omega: wp.array  # (bodies, MAX_HARMONICS) rad/s
     phase: wp.array  # (bodies, MAX_HARMONICS) rad
@@ -185,6 +196,11 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
     origin = np.array([lay.grid_lo] * n_tanks, np.float64)
 
     pivots = np.array([b.pivot_m for b in lay.bodies] * n_tanks, np.float64).reshape(-1, 2)
+    inertia = np.array([b.inertia_kg_m2 for b in lay.bodies] * n_tanks, np.float32)
+    bmass = np.array([b.mass_kg for b in lay.bodies] * n_tanks, np.float32)
+    cg = np.array([b.cg_m for b in lay.bodies] * n_tanks, np.float32).reshape(-1, 2)
+    limit = np.array([b.angle_limit_rad for b in lay.bodies] * n_tanks, np.float32)
+    pto = np.array([b.pto_damping for b in lay.bodies] * n_tanks, np.float32)
     motion_kind = np.array([b.motion_kind for b in lay.bodies] * n_tanks, np.int32)
     n_harm = max([MAX_HARMONICS] + [len(b.amplitudes) for b in lay.bodies])
     amp = np.zeros((nb * n_tanks, n_harm), np.float32)
@@ -214,6 +230,9 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         grid_origin=wp.array(origin, wp.vec2d, device=dev), bounds=wp.array(bounds, wp.vec4d, device=dev),
         damping=wp.array(np.array([lay.damping] * n_tanks, np.float64), wp.vec2d, device=dev),
         body_pivot=wp.array(pad(pivots, (2,)), wp.vec2d, device=dev), bodies_per_tank=nb,
+        body_inertia=wp.array(pad(inertia), float, device=dev), body_mass=wp.array(pad(bmass), float, device=dev),
+        body_cg=wp.array(pad(cg, (2,)), wp.vec2, device=dev), body_angle_limit=wp.array(pad(limit), float, device=dev),
+        flap_bodies=tuple(i for i, b in enumerate(lay.bodies) if b.motion_kind == 3),
     )
     n = model.n
     particles = ParticleArrays(
@@ -227,9 +246,12 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         clock=wp.zeros(3, wp.float64, device=dev),
         steps=wp.zeros(1, wp.int32, device=dev),
         body_disp=wp.zeros(nbt, wp.vec2d, device=dev), body_angle=wp.zeros(nbt, wp.float64, device=dev),
-        body_lin_vel=wp.zeros(nbt, wp.vec2, device=dev), body_omega=wp.zeros(nbt, float, device=dev))
+        body_lin_vel=wp.zeros(nbt, wp.vec2, device=dev), body_omega=wp.zeros(nbt, float, device=dev),
+        body_angle0=wp.zeros(nbt, wp.float64, device=dev), body_omega0=wp.zeros(nbt, float, device=dev),
+        body_torque=wp.zeros(nbt, float, device=dev), body_energy=wp.zeros(nbt, wp.float64, device=dev))
     control = Control(
         motion_kind=wp.array(pad(motion_kind), wp.int32, device=dev),
+        pto_damping=wp.array(pad(pto), float, device=dev),
         amp=wp.array(pad(amp, (n_harm,)), float, device=dev),
         omega=wp.array(pad(omg, (n_harm,)), float, device=dev),
         phase=wp.array(pad(phs, (n_harm,)), float, device=dev),

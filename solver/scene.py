@@ -14,13 +14,16 @@ import numpy as np
 
 from .config import Config
 
-KIND_FLUID, KIND_WALL, KIND_MOVING = 0, 1, 2
-MOTION_PISTON, MOTION_FLAP = 1, 2
+KIND_FLUID, KIND_WALL, KIND_MOVING, KIND_HINGED = 0, 1, 2, 3
+MOTION_PISTON, MOTION_FLAP, MOTION_HINGED = 1, 2, 3
 
 
 @dataclass
 class BodyLayout:
-    """A boundary body with prescribed motion: ramped sum of sines (amplitude in m or rad)."""
+    """A boundary body: prescribed motion (ramped sum of sines, amplitude in m or rad) or hinged.
+
+    A hinged body (``MOTION_HINGED``) turns about ``pivot_m`` under the fluid, its weight and the PTO.
+    """
 
     motion_kind: int
     pivot_m: tuple[float, float]
@@ -28,6 +31,11 @@ class BodyLayout:
     omegas_rad_s: list[float]
     phases_rad: list[float]
     ramp_s: float
+    inertia_kg_m2: float = 0.0  # about the pivot, per m of width
+    mass_kg: float = 0.0
+    cg_m: tuple[float, float] = (0.0, 0.0)  # body frame: (across, above the pivot)
+    angle_limit_rad: float = 0.0  # 0 = no end stops
+    pto_damping: float = 0.0  # N m s/rad per m
 
 
 @dataclass
@@ -110,10 +118,37 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
             excursion = (t.height_m - pd.hinge_z_m) * math.sin(min(sum(abs(a) for a in amps), math.pi / 2))
         left_kind[moving] = KIND_MOVING
 
-    pos = np.concatenate([fluid, bed, left, right])
-    kind = np.concatenate([np.full(len(fluid), KIND_FLUID, np.int32), np.full(len(bed), KIND_WALL, np.int32),
-                           left_kind, np.full(len(right), KIND_WALL, np.int32)])
-    body_of = np.where(kind == KIND_MOVING, 0, -1).astype(np.int32)
+    parts = [fluid, bed, left, right]
+    kinds = [np.full(len(fluid), KIND_FLUID, np.int32), np.full(len(bed), KIND_WALL, np.int32), left_kind,
+             np.full(len(right), KIND_WALL, np.int32)]
+    owners = [np.full(len(fluid), -1, np.int32), np.full(len(bed), -1, np.int32),
+              np.where(left_kind == KIND_MOVING, 0, -1).astype(np.int32), np.full(len(right), -1, np.int32)]
+    if cfg.flaps.count:
+        from . import flaps
+
+        props = flaps.properties(cfg.flaps)
+        taken = set()
+        for i, xh in enumerate(flaps.hinge_positions_m(cfg, wave_scene)):
+            hinge_x = x0 + round(xh / dp) * dp  # on a lattice line: the flap's particles sit symmetrically
+            base, moving = flaps.flap_particles(cfg.flaps, hinge_x, x0, dp, t.height_m)
+            if hinge_x - flaps.half_width(cfg.flaps) <= x0 + excursion or hinge_x + flaps.half_width(cfg.flaps) >= x_end:
+                raise ValueError(f"flap {i} at x = {xh:.3f} m does not fit in the tank")
+            for pts in (base, moving):
+                taken.update(zip(np.rint((pts[:, 0] - x0) / dp - 0.5).astype(int), np.rint(pts[:, 1] / dp - 0.5).astype(int)))
+            damping_value = cfg.pto.damping[i] if len(cfg.pto.damping) > 1 else cfg.pto.damping[0]
+            bodies.append(BodyLayout(MOTION_HINGED, (hinge_x, cfg.flaps.hinge_height_m), [], [], [], 0.0,
+                                     inertia_kg_m2=props.inertia_hinge_kg_m2, mass_kg=props.mass_kg,
+                                     cg_m=props.centre_of_mass_m, angle_limit_rad=cfg.flaps.angle_limit_rad or 0.0,
+                                     pto_damping=damping_value))
+            parts += [base, moving]
+            kinds += [np.full(len(base), KIND_WALL, np.int32), np.full(len(moving), KIND_HINGED, np.int32)]
+            owners += [np.full(len(base), -1, np.int32), np.full(len(moving), len(bodies) - 1, np.int32)]
+        keys = zip(np.rint((fluid[:, 0] - x0) / dp - 0.5).astype(int), np.rint(fluid[:, 1] / dp - 0.5).astype(int))
+        keep = np.array([k not in taken for k in keys], bool)
+        parts[0], kinds[0], owners[0] = fluid[keep], kinds[0][keep], owners[0][keep]
+    pos = np.concatenate(parts)
+    kind = np.concatenate(kinds)
+    body_of = np.concatenate(owners)
 
     # Hydrostatic start: fluid by its depth; boundary particles under the water column likewise,
     # the rest (dry walls) at rest density so that they do not push on an arriving front.

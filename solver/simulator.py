@@ -191,9 +191,10 @@ class Simulator:
         """Complete host snapshot of State (and Control) to resume from or to branch several runs."""
         # .numpy() of a CPU array is a view: copy, or the snapshot would follow the live state.
         snap = {f"particles.{k}": getattr(self.state.particles, k).numpy().copy() for k in self.state.particles.names()}
-        for k in ("clock", "steps", "body_disp", "body_angle", "body_lin_vel", "body_omega"):
+        for k in ("clock", "steps", "body_disp", "body_angle", "body_lin_vel", "body_omega", "body_angle0",
+                  "body_omega0", "body_torque", "body_energy"):
             snap[f"state.{k}"] = getattr(self.state, k).numpy().copy()
-        for k in ("motion_kind", "amp", "omega", "phase", "ramp_s"):
+        for k in ("motion_kind", "pto_damping", "amp", "omega", "phase", "ramp_s"):
             snap[f"control.{k}"] = getattr(self.control, k).numpy().copy()
         return snap
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
+from .kernels import bodies as kb
 from .kernels import integrate as ki
 from .kernels import interactions as kf
 from .kernels import neighbours as kn
@@ -42,6 +43,7 @@ class Workspace:
     red_vel: wp.array
     fail_info: wp.array  # int32 [count, code, particle id, -]
     fail_vals: wp.array  # float64 [x, z, value, t]
+    torque: wp.array  # float per body: fluid torque about the hinge, summed by the current stage
     key_bits: int
 
     @staticmethod
@@ -59,6 +61,7 @@ class Workspace:
             red_acc=wp.zeros(REDUCE_SLOTS, float, device=dev), red_visc=wp.zeros(REDUCE_SLOTS, float, device=dev),
             red_vel=wp.zeros(REDUCE_SLOTS, float, device=dev),
             fail_info=wp.zeros(4, wp.int32, device=dev), fail_vals=wp.zeros(4, wp.float64, device=dev),
+            torque=wp.zeros(max(model.n_bodies, 1), float, device=dev),
             key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))))
 
 
@@ -104,6 +107,20 @@ def body_motion(model: Model, state: State, control: Control, time_fraction: flo
               device=model.device)
 
 
+def hinged_bodies(model: Model, state: State, control: Control, ws: Workspace, a: ParticleArrays, stage: int):
+    """Fluid torque on each hinged body from the last force pass, then its hinge equation (one stage)."""
+    if not model.flap_bodies:
+        return
+    ws.torque.zero_()
+    wp.launch(kb.hinge_torque, model.n, inputs=[a.kind, a.pid, model.body_of, a.pos, ws.accel, a.mass,
+                                                 model.body_pivot, ws.torque], device=model.device)
+    wp.launch(kb.hinge_update, model.n_bodies,
+              inputs=[model.params, state.clock, stage, control.motion_kind, model.body_inertia, model.body_mass,
+                      model.body_cg, model.body_angle_limit, control.pto_damping, ws.torque, state.body_angle,
+                      state.body_omega, state.body_angle0, state.body_omega0, state.body_torque, state.body_energy],
+              device=model.device)
+
+
 def _body_inputs(model: Model, state: State):
     return [model.body_of, model.ref_pos, model.body_pivot, state.body_disp, state.body_angle,
             state.body_lin_vel, state.body_omega]
@@ -117,6 +134,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
     interact(model, b, ws, with_shift_terms=False, reduce_dt=True)
     time_step(model, state, ws, b)
     body_motion(model, state, control, 0.5)
+    hinged_bodies(model, state, control, ws, b, kb.STAGE_PREDICT)
     wp.launch(ki.symplectic_predictor, n, inputs=[p, state.clock, b.kind, b.pid, *_body_inputs(model, state),
                                                    ws.drho_dt, ws.accel, b.pos, b.vel, b.rho, b.pos0, b.vel0, b.rho0],
               device=dev)
@@ -124,6 +142,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
     sort_into(model, b, a, ws, state)
     interact(model, a, ws, with_shift_terms=True, reduce_dt=False)
     body_motion(model, state, control, 1.0)
+    hinged_bodies(model, state, control, ws, a, kb.STAGE_CORRECT)
     wp.launch(ki.symplectic_corrector, n, inputs=[p, state.clock, a.kind, a.pid, model.world, model.bounds,
                                                    model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel, ws.grad_c,
                                                    ws.div_r, a.pos, a.vel, a.rho, a.pos0, a.vel0, a.rho0,
@@ -139,6 +158,7 @@ def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
     interact(model, b, ws, with_shift_terms=True, reduce_dt=True)
     time_step(model, state, ws, b)
     body_motion(model, state, control, 1.0)
+    hinged_bodies(model, state, control, ws, b, kb.STAGE_EULER)
     wp.launch(ki.verlet_update, n, inputs=[p, state.clock, state.steps, b.kind, b.pid, model.world, model.bounds,
                                             model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel, ws.grad_c, ws.div_r,
                                             b.pos, b.vel, b.rho, b.vel0, b.rho0, ws.fail_info, ws.fail_vals],

@@ -29,3 +29,7 @@ def test_coarse_flap_waves(tmp_path):
     assert s["second_harmonic_ratio"] < 0.2
     assert abs(s["mean_level_structure_volume_m"]) < 0.003  # no water appears or vanishes at the gauge
     assert abs(s["wave_height_error_volume"]) < 0.40
+    # Height along the tank: gauges every L/4 up to the damping zone, each analysed after its own arrival.
+    prof = s["profile"]
+    assert len(prof["x_m"]) >= 4 and all(0.5 < h / 0.04 < 1.2 for h in prof["height_m"])
+    assert abs(s["wavelength_profile_error"]) < 0.05

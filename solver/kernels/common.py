@@ -9,7 +9,8 @@ import warp as wp
 # Particle kinds (stored per particle, int32).
 FLUID = wp.constant(0)
 WALL = wp.constant(1)  # fixed DBC boundary
-MOVING = wp.constant(2)  # DBC boundary with prescribed (or, later, dynamic) body motion
+MOVING = wp.constant(2)  # DBC boundary with prescribed body motion (paddle)
+HINGED = wp.constant(3)  # DBC boundary of a hinged body moved by the fluid (flap): the force pass sums its load
 
 # Density-diffusion variants (config names map to these in solver.model).
 DDT_NONE = wp.constant(0)

@@ -7,7 +7,7 @@ steps taken once ``t_end`` is reached have dt = 0 and change nothing.
 
 import warp as wp
 
-from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, FLUID, MOVING, REDUCE_SLOTS,
+from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, FLUID, HINGED, MOVING, REDUCE_SLOTS,
                      SphParams, damping_factor, report_failure, settling_factor)
 
 # Index of each clock entry.
@@ -179,7 +179,7 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
         pos[i] = wp.vec2d(x[0] + wp.float64(half * v[0]), x[1] + wp.float64(half * v[1]))
     else:
         rho[i] = wp.max(r + half * drho_dt[i], p.rho0)
-        if k == MOVING:
+        if k == MOVING or k == HINGED:
             move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
                           body_omega, pos, vel)
 
@@ -218,7 +218,7 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
         check_fluid(i, x, v, r, p, bounds[world[pid[i]]], fail_info, fail_vals, pid, clock)
     else:
         rho[i] = wp.max(r, p.rho0)
-        if k == MOVING:
+        if k == MOVING or k == HINGED:
             move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
                           body_omega, pos, vel)
 
@@ -267,6 +267,6 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64), steps: wp.arr
     else:
         rho_prev[i] = r
         rho[i] = wp.max(r_new, p.rho0)
-        if k == MOVING:
+        if k == MOVING or k == HINGED:
             move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
                           body_omega, pos, vel)

@@ -6,7 +6,7 @@ results (no atomics on particle data).
 
 import warp as wp
 
-from .common import (DDT_FOURTAKAS, DDT_RENORMALIZED, FLUID, REDUCE_SLOTS, SphParams,
+from .common import (DDT_FOURTAKAS, DDT_RENORMALIZED, FLUID, HINGED, REDUCE_SLOTS, SphParams,
                      eos_pressure, rel_pos, sound_speed, wendland_grad_factor)
 from .neighbours import cell_of_key, row_range
 
@@ -81,7 +81,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     """Continuity (eq. 9 with delta-SPH), momentum (eq. 2 with eq. 4 viscosity) and shifting sums.
 
     Fluid particles see every neighbour; DBC boundary particles take only the continuity term from
-    fluid neighbours. Density diffusion acts between fluid pairs.
+    fluid neighbours. Density diffusion acts between fluid pairs. Particles of hinged bodies also
+    take the momentum terms from fluid neighbours: m a is then the fluid's force on that particle.
     """
     i = wp.tid()
     xi = pos[i]
@@ -89,6 +90,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     rhoi = rho[i]
     ki = kind[i]
     is_fluid = ki == FLUID
+    takes_force = is_fluid or ki == HINGED
     ci = sound[i]
     pri = press_term[i]
     gri = grad_rho[i]
@@ -124,7 +126,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
             vol_j = volume[j]
             mj = vol_j * rhoj
             drho += mj * wp.dot(vij, gw)
-            if not is_fluid:
+            if not takes_force:
                 continue
             # Momentum: pressure + Monaghan viscosity.
             vr = wp.dot(vij, rij)
@@ -137,7 +139,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
                 pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
             acc -= gw * (mj * (pri + press_term[j] + pi_visc))
             # Density diffusion between fluid particles (psi_ij . grad_i W_ij V_j).
-            if j_fluid and p.ddt_kind != 0:
+            if is_fluid and j_fluid and p.ddt_kind != 0:
                 drho_t = rhoj - rhoi
                 if p.ddt_kind == DDT_FOURTAKAS:
                     rh = 1.0 + p.ddt_gz * rij[1]
@@ -147,7 +149,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
                 if p.ddt_kind == DDT_RENORMALIZED:
                     psi_dot -= wp.dot(gri + grad_rho[j], gw)
                 drho += p.ddt_coef * psi_dot * vol_j
-            if with_shift_terms != 0:
+            if with_shift_terms != 0 and is_fluid:
                 gc += gw * vol_j
                 divr -= r2 * f * vol_j
     drho_dt[i] = drho

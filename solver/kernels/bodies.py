@@ -1,0 +1,90 @@
+"""Hinged rigid bodies (OWSC flaps): fluid torque about the hinge and the hinge equation of motion.
+
+I_h dOmega/dt = tau_fluid + tau_gravity - nu_pto Omega, one rotational degree of freedom per body,
+angle positive when the top tips towards +x. The PTO term is taken implicitly (backward Euler in
+Omega), so any damping, however large, only slows the flap: Omega = (I Omega0 + dt tau) / (I + nu dt).
+The absorbed energy adds the PTO torque times the rotation of each step, nu Omega1 (Omega0 + Omega1)/2 dt.
+"""
+
+import warp as wp
+
+from .common import HINGED, SphParams
+
+HINGE = wp.constant(3)  # Control.motion_kind of a hinged (dynamic) body
+T, DT = 0, 1
+STAGE_PREDICT, STAGE_CORRECT, STAGE_EULER = 0, 1, 2
+
+
+@wp.kernel
+def hinge_torque(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
+                 pos: wp.array(dtype=wp.vec2d), accel: wp.array(dtype=wp.vec2), mass: wp.array(dtype=float),
+                 body_pivot: wp.array(dtype=wp.vec2d), torque: wp.array(dtype=float)):
+    """torque[b] += (r x m a) about the hinge, in the angle's sense (r_z F_x - r_x F_z), N m per m."""
+    i = wp.tid()
+    if kind[i] != HINGED:
+        return
+    b = body_of[pid[i]]
+    piv = body_pivot[b]
+    x = pos[i]
+    rx = float(x[0] - piv[0])
+    rz = float(x[1] - piv[1])
+    f = accel[i] * mass[i]
+    wp.atomic_add(torque, b, rz * f[0] - rx * f[1])
+
+
+@wp.func
+def gravity_torque(angle: float, mass: float, cg: wp.vec2, p: SphParams) -> float:
+    """Torque of the body's weight about the hinge; cg is (across, above the hinge) in the body frame."""
+    ca = wp.cos(angle)
+    sa = wp.sin(angle)
+    rx = cg[0] * ca + cg[1] * sa
+    rz = -cg[0] * sa + cg[1] * ca
+    return mass * (rz * p.gravity[0] - rx * p.gravity[1])
+
+
+@wp.kernel
+def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64), stage: int, motion_kind: wp.array(dtype=wp.int32),
+                 inertia: wp.array(dtype=float), body_mass: wp.array(dtype=float), cg: wp.array(dtype=wp.vec2),
+                 angle_limit: wp.array(dtype=float), pto_damping: wp.array(dtype=float),
+                 torque: wp.array(dtype=float), body_angle: wp.array(dtype=wp.float64),
+                 body_omega: wp.array(dtype=float), angle0: wp.array(dtype=wp.float64),
+                 omega0: wp.array(dtype=float), fluid_torque: wp.array(dtype=float),
+                 energy: wp.array(dtype=wp.float64)):
+    """Symplectic predictor (stage 0: to t + dt/2), corrector (stage 1: to t + dt), or one Euler step (2)."""
+    b = wp.tid()
+    if motion_kind[b] != HINGE:
+        return
+    dt = float(clock[DT])
+    I = inertia[b]
+    nu = pto_damping[b]
+    if stage == STAGE_PREDICT or stage == STAGE_EULER:
+        angle0[b] = body_angle[b]
+        omega0[b] = body_omega[b]
+    th0 = angle0[b]
+    om0 = omega0[b]
+    tau = torque[b] + gravity_torque(float(body_angle[b]), body_mass[b], cg[b], p)
+    h = dt
+    if stage == STAGE_PREDICT:
+        h = 0.5 * dt
+    om = (I * om0 + h * tau) / (I + nu * h)
+    th = th0 + wp.float64(h * om0)
+    if stage == STAGE_CORRECT:
+        th = th0 + wp.float64(0.5 * dt * (om0 + om))
+    elif stage == STAGE_EULER:
+        th = th0 + wp.float64(dt * om)
+    lim = angle_limit[b]
+    if lim > 0.0:
+        if th > wp.float64(lim):
+            th = wp.float64(lim)
+            om = wp.min(om, 0.0)
+        elif th < wp.float64(-lim):
+            th = wp.float64(-lim)
+            om = wp.max(om, 0.0)
+    body_angle[b] = th
+    body_omega[b] = om
+    if stage != STAGE_PREDICT:
+        fluid_torque[b] = torque[b]
+        mean_rate = om
+        if stage == STAGE_CORRECT:
+            mean_rate = 0.5 * (om0 + om)
+        energy[b] = energy[b] + wp.float64(nu * om * mean_rate * dt)

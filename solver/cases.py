@@ -153,6 +153,9 @@ def surface_from_colour(z: np.ndarray, c: np.ndarray) -> float:
     return float(z[i] + (c[i] - 0.5) / (c[i] - c[i + 1]) * (z[i + 1] - z[i]))
 
 
+FLAP_FIELDS = ("angle_rad", "omega_rad_s", "torque_n_m", "energy_j", "pto_damping")
+
+
 class Waves(CaseState):
     """Regular waves in an empty tank: gauges, wave height at the structure, wavelength, reflection.
 
@@ -162,7 +165,7 @@ class Waves(CaseState):
     surface layer of particles loosens: ``surface`` then reads a higher mean level.
     """
 
-    persistent = ("t", "eta", "eta_volume", "rest_column", "profile_eta", "profile_volume")
+    persistent = ("t", "eta", "eta_volume", "rest_column", "profile_eta", "profile_volume", "flap_rows")
 
     def __init__(self, model):
         self.cfg = model.config
@@ -179,6 +182,7 @@ class Waves(CaseState):
         self.profile_eta: list[np.ndarray] = []
         self.profile_volume: list[np.ndarray] = []
         self.rest_column = None  # integral of C at each gauge in the still water of t = 0 (m)
+        self.flap_rows: list[list[float]] = []  # per sample: angle, rate, torque, energy, damping of each flap
 
     def extra_sample_times(self) -> list[float]:
         return []
@@ -201,6 +205,14 @@ class Waves(CaseState):
         row = {"t_s": t}
         row.update({f"eta_{i}_m": float(e) for i, e in enumerate(surface)})
         row.update({f"eta_volume_{i}_m": float(e) for i, e in enumerate(volume)})
+        if sim.n_flaps:
+            fs = {k: v[0] for k, v in sim.flap_state().items()}  # tank 0
+            self.flap_rows.append([float(v) for k in FLAP_FIELDS for v in fs[k]])
+            for i in range(sim.n_flaps):
+                row.update({f"theta_{i}_rad": float(fs["angle_rad"][i]), f"omega_{i}_rad_s": float(fs["omega_rad_s"][i]),
+                            f"torque_{i}_n_m": float(fs["torque_n_m"][i]),
+                            f"power_{i}_w": float(fs["pto_damping"][i] * fs["omega_rad_s"][i] ** 2),
+                            f"energy_{i}_j": float(fs["energy_j"][i])})
         return row
 
     def summary(self) -> dict:
@@ -216,6 +228,8 @@ class Waves(CaseState):
         t_arrive = sc.ramp_s + sc.structure_x_m / sc.group_velocity_m_s + 2 * T
         if self.cfg.waves.kind == "jonswap":
             return {**out, **self._irregular_summary(t, eta, eta_v, t_arrive)}
+        if self.flap_rows:
+            out.update(self._flap_summary(t))
         window = wa.whole_periods_window(t, T, t_arrive, t[-1] + 1e-9)
         n_periods = int(round((t[window][-1] - t[window][0]) / T)) if window.sum() > 1 else 0
         out["analysis_window_s"] = [float(t[window][0]), float(t[window][-1])] if n_periods else None
@@ -291,6 +305,56 @@ class Waves(CaseState):
             rows["wavelength_m"] = float(2 * np.pi / k_meas)
         return rows
 
+
+    def _flap_summary(self, t) -> dict:
+        """Power and capture factor over the last whole periods (at most 5) of the run."""
+        from . import wave_analysis as wa
+
+        sc, T = self.scene, self.scene.period_s
+        rows = np.array(self.flap_rows)
+        nf = rows.shape[1] // len(FLAP_FIELDS)
+        col = {k: rows[:, j * nf:(j + 1) * nf] for j, k in enumerate(FLAP_FIELDS)}
+        # Last 5 whole periods, none of them before the waves reach the last flap (+ 2 T to settle).
+        steady = sc.ramp_s + max(sc.flaps_x_m) / sc.group_velocity_m_s + 2 * T
+        start = max(t[-1] - 5 * T, min(steady, t[-1] - 2 * T))
+        window = wa.whole_periods_window(t, T, start, t[-1] + 1e-9)
+        out = {"power_window_s": None, "power_note": "run too short for 2 whole periods after the transient"}
+        if window.sum() < 2:
+            return out
+        tw = t[window]
+        span = tw[-1] - tw[0]
+        periods = int(round(span / T))
+        if periods < 1:
+            return out
+        i0, i1 = np.nonzero(window)[0][[0, -1]]
+        mean_power = (col["energy_j"][i1] - col["energy_j"][i0]) / span
+        omega = 2 * np.pi / T
+        theta_amp, eq15 = [], []
+        for f in range(nf):
+            _, amps = wa.harmonic_fit(tw, col["angle_rad"][window, f], T)
+            theta_amp.append(float(abs(amps[0])))
+            eq15.append(float(0.5 * omega**2 * col["pto_damping"][i1, f] * abs(amps[0]) ** 2))
+        flux = sc.energy_flux_w_m  # E_i C_g with the target height, B = 1 m
+        out = {"power_window_s": [float(tw[0]), float(tw[-1])], "power_periods": periods,
+               "power_note": "mean over whole periods from the absorbed-energy counter (sum of nu Omega^2 dt)",
+               "mean_power_w": [float(v) for v in mean_power], "mean_power_total_w": float(mean_power.sum()),
+               "mean_power_eq15_w": eq15, "theta_amplitude_rad": theta_amp,
+               "capture_factor": float(mean_power.sum() / flux),
+               "capture_factor_per_flap": [float(v / flux) for v in mean_power],
+               "incident_energy_flux_w_m": flux}
+        refl = sc.reflection_gauges
+        if len(refl) >= 2 and self.t:
+            eta = np.array(self.eta)
+            w = wa.whole_periods_window(t, T, sc.ramp_s + sc.gauges_x_m[refl[0]] / sc.group_velocity_m_s + 2 * T, t[-1] + 1e-9)
+            if w.sum() > 2 and (t[w][-1] - t[w][0]) >= 2 * T - 1e-6:
+                xs = np.array(sc.gauges_x_m)[refl]
+                amps1 = np.array([wa.harmonic_fit(t[w], eta[w, g], T)[1][0] for g in refl])
+                r = wa.reflection(xs, amps1, 2 * np.pi / sc.wavelength_m)
+                h_inc = 2 * r["incident_amplitude_m"]
+                flux_meas = float(wt.energy_flux(h_inc, T, sc.depth_m, self.cfg.sph.rho0_kg_m3, self.cfg.sph.gravity_m_s2))
+                out.update({"incident_height_measured_m": h_inc, "reflection_coefficient_flaps": r["reflection_coefficient"],
+                            "capture_factor_measured_height": float(mean_power.sum() / flux_meas)})
+        return out
 
     def _irregular_summary(self, t, eta, eta_v, t_arrive) -> dict:
         from .wave_analysis import spectral_height

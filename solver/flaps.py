@@ -104,10 +104,8 @@ def flap_particles(f: FlapsConfig, hinge_x_m: float, x_lattice0: float, dp: floa
 
 def hinge_positions_m(cfg, wave_scene) -> list[float]:
     """Hinge x of each flap from the paddle face (m), before snapping to the particle lattice."""
-    f = cfg.flaps
-    if f.x_m is not None:
-        return list(f.x_m)
+    if cfg.flaps.x_m is not None:
+        return list(cfg.flaps.x_m)
     if wave_scene is None:
         raise ValueError("flaps without flaps.x_m need a waves case to place them (structure position)")
-    spacing = f.spacing_wavelengths * wave_scene.wavelength_m
-    return [wave_scene.structure_x_m + i * spacing for i in range(f.count)]
+    return list(wave_scene.flaps_x_m)

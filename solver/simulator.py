@@ -14,7 +14,7 @@ import warp as wp
 
 from .config import Config
 from .errors import SimulationDiverged
-from .kernels import common, integrate, interactions, neighbours
+from .kernels import bodies, common, integrate, interactions, neighbours
 from .kernels.integrate import T, T_END
 from .model import Control, Model, State, build
 from .step import STEPPERS, Workspace
@@ -66,7 +66,7 @@ class Simulator:
         t0 = time.perf_counter()
         from .kernels import gauges
 
-        for module in (neighbours, interactions, integrate, gauges):
+        for module in (neighbours, interactions, integrate, gauges, bodies):
             wp.load_module(module, device=self.model.device)
         wp.load_module(_set_clock_entry.module, device=self.model.device)
         return time.perf_counter() - t0
@@ -185,6 +185,39 @@ class Simulator:
                           a.pos, a.rho, a.mass, a.kind, m.params, self._gauge_c], device=m.device)
         c = self._gauge_c.numpy().astype(np.float64)
         return self._gauge_z, c.reshape(m.n_tanks, len(gauges_x_m), -1)
+
+    # ------------------------------------------------------------------ flaps (hinged bodies)
+    @property
+    def n_flaps(self) -> int:
+        return len(self.model.flap_bodies)
+
+    def _flap_index(self) -> np.ndarray:
+        m = self.model
+        return (np.arange(m.n_tanks)[:, None] * m.bodies_per_tank + np.array(m.flap_bodies)[None, :]).astype(int)
+
+    def set_pto_damping(self, damping) -> None:
+        """PTO damping nu (N m s/rad per m) of every flap: a scalar, (flaps,) or (tanks, flaps).
+
+        Written into the Control device array in place, so a captured CUDA graph stays valid.
+        """
+        m = self.model
+        nu = np.broadcast_to(np.asarray(damping, np.float64), (m.n_tanks, self.n_flaps))
+        if not np.all(np.isfinite(nu)) or np.any(nu < 0):
+            raise ValueError(f"PTO damping must be finite and >= 0 N m s/rad, got {damping!r}")
+        full = self.control.pto_damping.numpy().copy()
+        full[self._flap_index()] = nu
+        self.control.pto_damping.assign(full.astype(np.float32))
+
+    def flap_state(self) -> dict[str, np.ndarray]:
+        """Per tank and flap (arrays of shape (tanks, flaps)): angle (rad), rate (rad/s), fluid torque about
+        the hinge at the last step (N m per m), absorbed energy since t = 0 (J per m), PTO damping."""
+        idx = self._flap_index()
+        s = self.state
+        return {"angle_rad": s.body_angle.numpy()[idx].astype(np.float64),
+                "omega_rad_s": s.body_omega.numpy()[idx].astype(np.float64),
+                "torque_n_m": s.body_torque.numpy()[idx].astype(np.float64),
+                "energy_j": s.body_energy.numpy()[idx].astype(np.float64),
+                "pto_damping": self.control.pto_damping.numpy()[idx].astype(np.float64)}
 
     # ------------------------------------------------------------------ save / restore
     def save_state(self) -> dict[str, np.ndarray]:

@@ -38,7 +38,8 @@ class WaveScene:
     gauges_x_m: list[float]
     reflection_gauges: list[int]  # indices into gauges_x_m used for the reflection coefficient
     structure_gauge: int
-    profile_gauges_x_m: list[float]  # every L/4 from L/4 to the damping zone: height along the tank
+    profile_gauges_x_m: list[float]  # every L/4 from L/4 to the damping zone (or the first flap)
+    flaps_x_m: list[float]  # hinge positions of the flaps from the paddle (before lattice snapping)
     paddle_kind: str
     paddle_amplitudes: list[float]  # rad (flap) or m (piston), of sin(w t), sin(2 w t)
     paddle_omegas_rad_s: list[float]
@@ -73,7 +74,11 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
 
     x_struct = w.structure_distance_wavelengths * L
     damp_len = w.damping_length_wavelengths * L
-    sized_length = x_struct + w.structure_to_damping_wavelengths * L + damp_len
+    f = cfg.flaps
+    flap_span = (f.count - 1) * f.spacing_wavelengths * L if f.count > 1 and f.x_m is None else 0.0
+    if f.count and f.x_m is not None:
+        flap_span = max(f.x_m) - x_struct
+    sized_length = x_struct + flap_span + w.structure_to_damping_wavelengths * L + damp_len
     if w.sizing == "sized":
         length = sized_length
     elif w.sizing == "experiment":
@@ -85,15 +90,22 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
                                           f"and a {damp_len:.2f} m damping zone")
     damp_start = length - damp_len
 
+    first_structure = min(f.x_m) if (f.count and f.x_m is not None) else x_struct
     if w.gauges_x_m is not None:
         gauges = list(w.gauges_x_m)
         structure_gauge = min(range(len(gauges)), key=lambda i: abs(gauges[i] - x_struct))
         reflection = list(range(len(gauges))) if len(gauges) >= 2 else []
     else:
         # Mansard & Funke (1980) spacings: x12 = L/10, L/6 < x13 < L/3 (here L/4), ahead of the damping zone.
-        x1 = x_struct + 0.25 * L if damp_start - (x_struct + 0.5 * L) > 0 else x_struct
-        gauges = [x_struct, x1, x1 + L / 10, x1 + L / 4]
-        structure_gauge, reflection = 0, [1, 2, 3]
+        if f.count:
+            # Flaps: a 3-gauge array ahead of the first flap separates the incident and reflected waves.
+            x1 = first_structure - 0.75 * L
+            gauges = [x1 + L / 4, x1, x1 + L / 10]
+            structure_gauge, reflection = 0, [1, 2, 0]
+        else:
+            x1 = x_struct + 0.25 * L if damp_start - (x_struct + 0.5 * L) > 0 else x_struct
+            gauges = [x_struct, x1, x1 + L / 10, x1 + L / 4]
+            structure_gauge, reflection = 0, [1, 2, 3]
     for i, xg in enumerate(gauges):
         if not 0 < xg < length:
             raise ConfigError(f"waves.gauges_x_m[{i}]", f"{xg} m lies outside the {length:.3f} m tank")
@@ -147,7 +159,10 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         tank_length_m=length, dp_m=dp, structure_x_m=x_struct, damping_start_x_m=damp_start,
         damping_length_m=damp_len, gauges_x_m=gauges, reflection_gauges=reflection,
         structure_gauge=structure_gauge,
-        profile_gauges_x_m=[float(x) for x in np.arange(0.25 * L, damp_start - 1e-9, 0.25 * L)],
+        flaps_x_m=([float(x) for x in f.x_m] if f.x_m is not None else
+                   [x_struct + i * f.spacing_wavelengths * L for i in range(f.count)]),
+        profile_gauges_x_m=[float(x) for x in np.arange(0.25 * L, (first_structure - 0.2 * L if f.count else damp_start) - 1e-9,
+                                                         0.25 * L)],
         paddle_kind=w.paddle, paddle_amplitudes=amps,
         paddle_omegas_rad_s=omegas, ramp_s=w.ramp_periods * T,
         paddle_phases_rad=phases if phases is not None else [0.0] * len(amps), generation=generation,

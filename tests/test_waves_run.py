@@ -31,5 +31,5 @@ def test_coarse_flap_waves(tmp_path):
     assert abs(s["wave_height_error_volume"]) < 0.40
     # Height along the tank: gauges every L/4 up to the damping zone, each analysed after its own arrival.
     prof = s["profile"]
-    assert len(prof["x_m"]) >= 4 and all(0.5 < h / 0.04 < 1.2 for h in prof["height_m"])
+    assert len(prof["x_m"]) >= 3 and all(0.5 < h / 0.04 < 1.2 for h in prof["height_m"])
     assert abs(s["wavelength_profile_error"]) < 0.05

@@ -1,0 +1,48 @@
+"""The tiny single-flap scene on the CPU: a hinged flap driven by waves, power bookkeeping and bounds.
+
+configs/tiny/single_flap.yaml: d = 0.2 m, H = 0.04 m, T = 0.8 s, dp = 0.02 m (H/dp = 2: a smoke
+scene, not an accuracy case), one 0.14 m flap with nu = 0.5 N m s/rad, 2 s simulated (~20 s).
+"""
+
+import csv
+import math
+
+import numpy as np
+import pytest
+
+from solver.config import load_config
+from solver.runner import run_case
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny_flap")
+    summary = run_case(load_config("configs/tiny/single_flap.yaml"), out, device="cpu")
+    with open(out / "timeseries.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    return summary, {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def test_flap_moves_and_run_is_healthy(tiny_run):
+    s, ts = tiny_run
+    assert not s["diverged"]
+    assert 0.005 < s["theta_amplitude_rad"][0] < 0.5  # the waves rock the flap, within reason
+    assert np.all(np.isfinite(ts["theta_0_rad"]))
+
+
+def test_energy_counter_is_the_integral_of_nu_omega_squared(tiny_run):
+    # The counter sums nu Omega^2 dt every step; the samples (every 0.02 s, T = 0.8 s) integrate it
+    # by the trapezoid rule: they agree to the sampling error (stated: 3 %).
+    s, ts = tiny_run
+    integral = np.trapezoid(ts["power_0_w"], ts["t_s"])
+    assert ts["energy_0_j"][-1] == pytest.approx(integral, rel=0.03)
+    assert ts["energy_0_j"][-1] > 0
+
+
+def test_absorbed_power_below_the_incident_flux(tiny_run):
+    s, ts = tiny_run
+    flux = s["incident_energy_flux_w_m"]
+    assert ts["energy_0_j"][-1] < flux * ts["t_s"][-1]  # cannot absorb more than ever arrived
+    assert 0 < s["capture_factor"] < 0.5  # single flap: 2D bound for a body radiating both ways
+    assert s["capture_factor_per_flap"] == [pytest.approx(s["capture_factor"])]
+    assert s["mean_power_total_w"] == pytest.approx(sum(s["mean_power_w"]))

@@ -300,7 +300,7 @@ class Waves(CaseState):
             2 * k * H**2 / 16 * np.cosh(k * d) * (2 + np.cosh(2 * k * d)) / np.sinh(k * d) ** 3)
         # Wavelength from the phase slope over every profile gauge from L/2 on (local modes have decayed).
         far = [i for i, x in enumerate(rows["x_m"]) if x >= 0.5 * sc.wavelength_m - 1e-9]
-        if len(far) >= 3:
+        if len(far) >= 2:
             k_meas = wa.wavenumber_from_phase(np.array(rows["x_m"])[far], np.array(first)[far])
             rows["wavelength_m"] = float(2 * np.pi / k_meas)
         return rows
@@ -375,4 +375,51 @@ class Waves(CaseState):
         return out
 
 
-CASES = {"hydrostatic": Hydrostatic, "dam_break": DamBreak, "waves": Waves}
+class FreeDecay(CaseState):
+    """Kicked flaps in still water: natural period and decay rate against the added-inertia estimate."""
+
+    persistent = ("rows",)
+
+    def __init__(self, model):
+        self.cfg = model.config
+        self.depth = model.layout.water_depth_m
+        self.rows: list[list[float]] = []  # t, then angle and rate of each flap (tank 0)
+
+    def extra_sample_times(self) -> list[float]:
+        return []
+
+    def sample(self, t: float, sim) -> dict:
+        fs = sim.flap_state()
+        self.rows.append([t] + [float(v) for v in fs["angle_rad"][0]] + [float(v) for v in fs["omega_rad_s"][0]])
+        row = {"t_s": t}
+        for i in range(sim.n_flaps):
+            row.update({f"theta_{i}_rad": float(fs["angle_rad"][0, i]), f"omega_{i}_rad_s": float(fs["omega_rad_s"][0, i]),
+                        f"torque_{i}_n_m": float(fs["torque_n_m"][0, i]), f"energy_{i}_j": float(fs["energy_j"][0, i])})
+        return row
+
+    def summary(self) -> dict:
+        from .flaps import free_decay_estimate
+
+        est = free_decay_estimate(self.cfg.flaps, self.depth)
+        rows = np.array(self.rows)
+        t, theta = rows[:, 0], rows[:, 1]
+        out = {"estimate": est, "water_depth_m": self.depth}
+        # Period from successive down-crossings (the kick starts the angle upwards), decay from peaks.
+        idx = np.nonzero((theta[:-1] > 0) & (theta[1:] <= 0))[0]
+        cross = t[idx] + theta[idx] / (theta[idx] - theta[idx + 1]) * (t[idx + 1] - t[idx])
+        peaks = [i for i in range(1, len(theta) - 1) if theta[i] > theta[i - 1] and theta[i] >= theta[i + 1] and theta[i] > 0]
+        if len(cross) >= 2:
+            period = float(np.mean(np.diff(cross)))
+            out.update({"natural_period_s": period, "period_ratio_to_estimate": period / est["natural_period_s"],
+                        "down_crossings_s": [float(c) for c in cross]})
+        if len(peaks) >= 2:
+            amps = theta[peaks]
+            delta = float(np.mean(np.log(amps[:-1] / amps[1:])))
+            out.update({"log_decrement": delta, "damping_ratio": delta / math.sqrt(4 * math.pi**2 + delta**2),
+                        "peak_angles_rad": [float(a) for a in amps]})
+        if "natural_period_s" not in out:
+            out["note"] = "fewer than two whole oscillations recorded: run longer"
+        return out
+
+
+CASES = {"hydrostatic": Hydrostatic, "dam_break": DamBreak, "waves": Waves, "free_decay": FreeDecay}

@@ -118,6 +118,8 @@ class FlapsConfig:
     inertia_centre_kg_m2: float | None = spec(None, "kg m^2/m", "moment of inertia about the centre of mass; null = Table 3 (with the hinge value it fixes the mass)", gt=0)
     mass_kg: float | None = spec(None, "kg/m", "flap mass; null = (I_hinge - I_centre) / (length/2)^2, centre of mass at half the length", gt=0)
     angle_limit_rad: float | None = spec(None, "rad", "end stops at +/- this angle (inelastic); null = none", gt=0, lt=1.5)
+    initial_angle_rad: float = spec(0.0, "rad", "angle of every flap at t = 0, fluid at rest around it (free-decay release)", ge=-0.5, le=0.5)
+    initial_omega_rad_s: float = spec(0.0, "rad/s", "rate of every flap at t = 0")
 
 
 @dataclass
@@ -152,7 +154,8 @@ class RunConfig:
 
 @dataclass
 class Config:
-    case: Literal["hydrostatic", "dam_break", "waves"] = spec("hydrostatic", "-", "scene and its diagnostics")
+    case: Literal["hydrostatic", "dam_break", "waves", "free_decay"] = spec(
+        "hydrostatic", "-", "scene and its diagnostics (free_decay: still water, kicked flaps at flaps.x_m)")
     tank: TankConfig = field(default_factory=TankConfig)
     sph: SphConfig = field(default_factory=SphConfig)
     paddle: PaddleConfig = field(default_factory=PaddleConfig)
@@ -179,6 +182,8 @@ class Config:
         if self.settling.duration_s >= self.run.duration_s:
             raise ConfigError("settling.duration_s", f"{self.settling.duration_s} s leaves nothing of run.duration_s={self.run.duration_s} s")
         f = self.flaps
+        if self.case == "free_decay" and (f.count == 0 or f.x_m is None):
+            raise ConfigError("flaps.x_m", "case free_decay needs flaps.count >= 1 and their positions flaps.x_m")
         if any(v < 0 for v in self.pto.damping):
             raise ConfigError("pto.damping", f"dampings must be >= 0 N m s/rad, got {self.pto.damping}")
         if f.count and len(self.pto.damping) not in (1, f.count):

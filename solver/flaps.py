@@ -26,6 +26,8 @@ import numpy as np
 
 from .config import FlapsConfig
 
+FLAP_SHAPES_ORDER = ("rectangular", "cylindrical", "elliptical", "diamond")  # Table 3's order
+
 # (I about the centre of mass, I about the hinge), kg m^2 per m of width, paper Table 3.
 TABLE3_INERTIA = {
     "rectangular": (0.0456, 0.1276),
@@ -109,3 +111,40 @@ def hinge_positions_m(cfg, wave_scene) -> list[float]:
     if wave_scene is None:
         raise ValueError("flaps without flaps.x_m need a waves case to place them (structure position)")
     return list(wave_scene.flaps_x_m)
+
+
+def hydrostatics(f: FlapsConfig, depth_m: float, dp_sample: float = 1e-3) -> dict:
+    """Submerged section area, its centroid height above the hinge and the small-angle restoring
+    stiffness C = rho g A_sub s_b - m g s_cg (N m/rad per m, rho = 1000, g = 9.81) of an upright flap."""
+    props = properties(f)
+    L, hb = f.length_m, f.hinge_height_m
+    w = max(half_width(f), f.thickness_m / 2)
+    xs = np.arange(-w, w, dp_sample) + dp_sample / 2
+    ss = np.arange(0, L, dp_sample) + dp_sample / 2
+    X, S = np.meshgrid(xs, ss, indexing="ij")
+    wet = inside_section(f.shape, f, X, S) & (S + hb <= depth_m)
+    area = wet.sum() * dp_sample**2
+    s_b = float(S[wet].mean()) if area > 0 else 0.0
+    rho, g = 1000.0, 9.81
+    stiffness = rho * g * area * s_b - props.mass_kg * g * props.centre_of_mass_m[1]
+    return {"submerged_area_m2": float(area), "buoyancy_centre_m": s_b, "stiffness_n_m_rad": float(stiffness),
+            "submerged_length_m": float(min(L, max(depth_m - hb, 0.0)))}
+
+
+def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
+    """Natural period T = 2 pi sqrt((I_h + I_a) / C) of small free oscillations.
+
+    Added inertia I_a of a flat plate of the submerged length l_w rotating about one end in an
+    unbounded fluid: translation (pi rho a^2 at the centre, moving at Omega a) plus rotation
+    (pi rho a^4 / 8), a = l_w / 2: I_a = 9/8 pi rho a^4 (Newman 1977, Marine Hydrodynamics, 4.13).
+    The bed, the free surface and the section's thickness change it: a rough estimate, to be
+    compared within a wide band (the tests and RESULTS.md state it).
+    """
+    hs = hydrostatics(f, depth_m)
+    a = hs["submerged_length_m"] / 2
+    i_a = 9 / 8 * math.pi * 1000.0 * a**4
+    i_h = properties(f).inertia_hinge_kg_m2
+    c = hs["stiffness_n_m_rad"]
+    period = 2 * math.pi * math.sqrt((i_h + i_a) / c) if c > 0 else float("nan")
+    return {**hs, "added_inertia_kg_m2": i_a, "inertia_hinge_kg_m2": i_h, "natural_period_s": period,
+            "source": "I_a = 9/8 pi rho (l_w/2)^4, flat plate about one end (Newman 1977); C from buoyancy and weight"}

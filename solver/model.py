@@ -226,7 +226,7 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         n_fluid_per_tank=int(np.sum(lay.kind == KIND_FLUID)), dp=cfg.sph.dp, h=h, c0=params.c0,
         dt_ref=cfg.sph.cfl * h / params.c0, layout=lay, wave_scene=wave_scene,
         world=wp.array(world, wp.int32, device=dev), body_of=wp.array(body_of, wp.int32, device=dev),
-        ref_pos=wp.array(pos, wp.vec2d, device=dev),
+        ref_pos=wp.array(pos, wp.vec2d, device=dev),  # body frame of body particles (angle 0)
         grid_origin=wp.array(origin, wp.vec2d, device=dev), bounds=wp.array(bounds, wp.vec4d, device=dev),
         damping=wp.array(np.array([lay.damping] * n_tanks, np.float64), wp.vec2d, device=dev),
         body_pivot=wp.array(pad(pivots, (2,)), wp.vec2d, device=dev), bodies_per_tank=nb,
@@ -235,18 +235,27 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         flap_bodies=tuple(i for i, b in enumerate(lay.bodies) if b.motion_kind == 3),
     )
     n = model.n
+    if lay.start_pos is not None:  # bodies start turned: particles where they are, ref_pos stays the body frame
+        pos = np.tile(lay.start_pos, (n_tanks, 1))
     particles = ParticleArrays(
         pos=wp.array(pos, wp.vec2d, device=dev), vel=wp.zeros(n, wp.vec2, device=dev),
         rho=wp.array(rho, float, device=dev), pos0=wp.array(pos, wp.vec2d, device=dev),
         vel0=wp.zeros(n, wp.vec2, device=dev), rho0=wp.array(rho, float, device=dev),
         pid=wp.array(np.arange(n, dtype=np.int32), wp.int32, device=dev), kind=wp.array(kind, wp.int32, device=dev),
         mass=wp.array(rho * cfg.sph.dp**2, float, device=dev))
+    omega_start = np.zeros(nbt, np.float32)
+    angle_start = np.zeros(nbt, np.float64)
+    for w in range(n_tanks):
+        for b, body in enumerate(lay.bodies):
+            if body.motion_kind == 3:
+                omega_start[w * nb + b] = cfg.flaps.initial_omega_rad_s
+                angle_start[w * nb + b] = cfg.flaps.initial_angle_rad
     state = State(
         particles=particles,
         clock=wp.zeros(3, wp.float64, device=dev),
         steps=wp.zeros(1, wp.int32, device=dev),
-        body_disp=wp.zeros(nbt, wp.vec2d, device=dev), body_angle=wp.zeros(nbt, wp.float64, device=dev),
-        body_lin_vel=wp.zeros(nbt, wp.vec2, device=dev), body_omega=wp.zeros(nbt, float, device=dev),
+        body_disp=wp.zeros(nbt, wp.vec2d, device=dev), body_angle=wp.array(angle_start, wp.float64, device=dev),
+        body_lin_vel=wp.zeros(nbt, wp.vec2, device=dev), body_omega=wp.array(omega_start, float, device=dev),
         body_angle0=wp.zeros(nbt, wp.float64, device=dev), body_omega0=wp.zeros(nbt, float, device=dev),
         body_torque=wp.zeros(nbt, float, device=dev), body_energy=wp.zeros(nbt, wp.float64, device=dev))
     control = Control(

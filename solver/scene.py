@@ -42,7 +42,7 @@ class BodyLayout:
 class TankLayout:
     """One tank: particle positions, kinds, bodies, and the boxes used for the grid and checks."""
 
-    pos: np.ndarray  # (n, 2) float64, m
+    pos: np.ndarray  # (n, 2) float64, m: body particles in their body frame (angle 0)
     kind: np.ndarray  # (n,) int32
     body_of: np.ndarray  # (n,) int32, -1 where not on a body
     rho: np.ndarray  # (n,) float32, initial density (hydrostatic)
@@ -53,6 +53,7 @@ class TankLayout:
     damping: tuple[float, float]  # (x where the damping zone starts, its length), m; length 0 = none
     water_depth_m: float  # depth as laid out (whole particle rows)
     water_length_m: float
+    start_pos: np.ndarray | None = None  # (n, 2) positions at t = 0 where bodies start turned; None = pos
 
 
 def wall_layers_for(cfg: Config) -> int:
@@ -133,7 +134,7 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
             base, moving = flaps.flap_particles(cfg.flaps, hinge_x, x0, dp, t.height_m)
             if hinge_x - flaps.half_width(cfg.flaps) <= x0 + excursion or hinge_x + flaps.half_width(cfg.flaps) >= x_end:
                 raise ValueError(f"flap {i} at x = {xh:.3f} m does not fit in the tank")
-            for pts in (base, moving):
+            for pts in ((base, moving) if cfg.flaps.initial_angle_rad == 0.0 else (base,)):
                 taken.update(zip(np.rint((pts[:, 0] - x0) / dp - 0.5).astype(int), np.rint(pts[:, 1] / dp - 0.5).astype(int)))
             damping_value = cfg.pto.damping[i] if len(cfg.pto.damping) > 1 else cfg.pto.damping[0]
             bodies.append(BodyLayout(MOTION_HINGED, (hinge_x, cfg.flaps.hinge_height_m), [], [], [], 0.0,
@@ -145,10 +146,24 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
             owners += [np.full(len(base), -1, np.int32), np.full(len(moving), len(bodies) - 1, np.int32)]
         keys = zip(np.rint((fluid[:, 0] - x0) / dp - 0.5).astype(int), np.rint(fluid[:, 1] / dp - 0.5).astype(int))
         keep = np.array([k not in taken for k in keys], bool)
+        if cfg.flaps.initial_angle_rad != 0.0:
+            # Turned start: clear the fluid from the swept section too (half a spacing around it).
+            for body in bodies:
+                if body.motion_kind == MOTION_HINGED:
+                    local = _to_body_frame(fluid, body.pivot_m, cfg.flaps.initial_angle_rad)
+                    keep &= ~flaps.inside_section(cfg.flaps.shape, _grown(cfg.flaps, dp / 2), local[:, 0],
+                                                  local[:, 1] + dp / 2) | (local[:, 1] < -dp / 2)
         parts[0], kinds[0], owners[0] = fluid[keep], kinds[0][keep], owners[0][keep]
     pos = np.concatenate(parts)
     kind = np.concatenate(kinds)
     body_of = np.concatenate(owners)
+    start_pos = None
+    if cfg.flaps.count and cfg.flaps.initial_angle_rad != 0.0:
+        start_pos = pos.copy()
+        for b, body in enumerate(bodies):
+            if body.motion_kind == MOTION_HINGED:
+                sel = body_of == b
+                start_pos[sel] = _from_body_frame(pos[sel] - np.array(body.pivot_m), body.pivot_m, cfg.flaps.initial_angle_rad)
 
     # Hydrostatic start: fluid by its depth; boundary particles under the water column likewise,
     # the rest (dry walls) at rest density so that they do not push on an arriving front.
@@ -165,5 +180,26 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
         grid_hi=(x_end + margin + two_h, t.height_m),
         fluid_bounds=(x0 - excursion - tol, x_end + tol, -tol),
         damping=((x0 + wave_scene.damping_start_x_m, wave_scene.damping_length_m) if wave_scene is not None else (0.0, 0.0)),
-        water_depth_m=depth, water_length_m=n_water_x * dp,
+        water_depth_m=depth, water_length_m=n_water_x * dp, start_pos=start_pos,
     )
+
+
+def _from_body_frame(r: np.ndarray, pivot, angle: float) -> np.ndarray:
+    """World positions of body-frame offsets r from the pivot, turned by angle (top towards +x)."""
+    ca, sa = math.cos(angle), math.sin(angle)
+    return np.column_stack([pivot[0] + r[:, 0] * ca + r[:, 1] * sa, pivot[1] - r[:, 0] * sa + r[:, 1] * ca])
+
+
+def _to_body_frame(x: np.ndarray, pivot, angle: float) -> np.ndarray:
+    """Body-frame offsets (across, above the pivot) of world points, for a body turned by angle."""
+    rx, rz = x[:, 0] - pivot[0], x[:, 1] - pivot[1]
+    ca, sa = math.cos(angle), math.sin(angle)
+    return np.column_stack([rx * ca - rz * sa, rx * sa + rz * ca])
+
+
+def _grown(f, margin: float):
+    """The flap section grown by a margin on every side (for clearing fluid around a turned flap)."""
+    import dataclasses
+
+    return dataclasses.replace(f, thickness_m=f.thickness_m + 2 * margin, ellipse_axis_m=f.ellipse_axis_m + 2 * margin,
+                               length_m=f.length_m + 2 * margin)

@@ -1,0 +1,49 @@
+"""Flap particle layout: shapes, symmetric lattice, fluid cleared around a flap that starts turned."""
+
+import math
+
+import numpy as np
+import pytest
+
+from solver import flaps
+from solver.config import FlapsConfig, load_config
+from solver.scene import KIND_FLUID, KIND_HINGED, KIND_WALL, build_tank
+
+BASE = ["case=free_decay", "tank.length_m=1.6", "tank.height_m=0.4", "tank.water_depth_m=0.2", "sph.dp=0.01",
+        "flaps.count=1", "flaps.x_m=[0.8]", "flaps.hinge_height_m=0.05", "flaps.length_m=0.14", "flaps.thickness_m=0.06",
+        "flaps.inertia_hinge_kg_m2=0.004", "flaps.inertia_centre_kg_m2=0.0015", "run.duration_s=0.1"]
+
+
+@pytest.mark.parametrize("shape", flaps.FLAP_SHAPES_ORDER)
+def test_section_particles_fill_the_area_symmetrically(shape):
+    f = FlapsConfig(count=1, shape=shape)
+    dp = 0.0025
+    base, moving = flaps.flap_particles(f, 5.0, 0.0, dp, 0.6)
+    assert len(moving) * dp**2 == pytest.approx(flaps.section_area(shape, f), rel=0.04)
+    assert np.mean(moving[:, 0]) == pytest.approx(5.0, abs=1e-9)  # symmetric about the hinge line
+    assert moving[:, 1].min() >= f.hinge_height_m and base[:, 1].max() < f.hinge_height_m
+
+
+def test_table3_masses_give_one_material_density():
+    dens = []
+    for shape in flaps.FLAP_SHAPES_ORDER:
+        p = flaps.properties(FlapsConfig(count=1, shape=shape))
+        dens.append(p.mass_kg / p.section_area_m2)
+    assert max(dens) / min(dens) < 1.08  # 118-126 kg/m^3: the reading of Table 3 in docs/flaps.md
+
+
+def test_turned_start_keeps_the_body_frame_and_clears_the_fluid():
+    lay = build_tank(load_config(None, BASE + ["flaps.initial_angle_rad=0.2"]))
+    upright = build_tank(load_config(None, BASE))
+    hinged = lay.kind == KIND_HINGED
+    assert np.array_equal(lay.pos[hinged], upright.pos[upright.kind == KIND_HINGED])  # body frame unchanged
+    pivot = np.array(lay.bodies[0].pivot_m)
+    r0, r1 = lay.pos[hinged] - pivot, lay.start_pos[hinged] - pivot
+    turned = np.arctan2(r0[:, 1], r0[:, 0]) - np.arctan2(r1[:, 1], r1[:, 0])
+    far = np.linalg.norm(r0, axis=1) > 0.02
+    assert np.allclose(turned[far], 0.2, atol=1e-9)  # top tipped towards +x by 0.2 rad
+    fluid = lay.start_pos[lay.kind == KIND_FLUID]
+    d = np.min(np.linalg.norm(fluid[:, None, :] - lay.start_pos[hinged][None, :, :], axis=2), axis=1)
+    assert d.min() > 0.5 * 0.01
+    assert (lay.kind == KIND_WALL).sum() == (upright.kind == KIND_WALL).sum()
+    assert math.isclose(lay.water_depth_m, upright.water_depth_m)

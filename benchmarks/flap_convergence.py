@@ -1,0 +1,122 @@
+"""Convergence and its price for one flap case: P_e and the angle amplitude against wall time.
+
+    python benchmarks/flap_convergence.py --wc 4 --shape rectangular --damping 20 --hdp 10,15,20,30 \
+        --sizing sized,experiment --device cuda --out benchmarks/results/flap_convergence_wc4 [--max-wall-s 540]
+
+The paper's section 3.2 study, for a single flap: each run is `owsc run configs/paper/wcN.yaml`
+with one flap of the given shape and PTO damping at the structure position, in OUT/<sizing>_hdp<X>/
+(finished runs are skipped, interrupted ones resume from their checkpoint, as in speed_accuracy.py).
+Writes OUT/results.csv and OUT/flap_convergence.png (two panels: mean absorbed power P_e and angle
+amplitude against wall time), with a Richardson estimate (hollow marker, 'estimated') where three
+resolutions of a sizing exist.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from speed_accuracy import richardson, run_series  # noqa: E402
+
+from solver import output  # noqa: E402
+
+METRICS = (("mean_power_total_w", "P_e (W/m)"), ("theta_amplitude_rad", "angle amplitude (rad)"))
+
+
+def collect(out: Path) -> list[dict]:
+    rows = []
+    for summ in sorted(out.glob("*_hdp*/summary.json")):
+        s = json.loads(summ.read_text())
+        if s.get("diverged") or "mean_power_total_w" not in s:
+            continue
+        sc = s["wave_scene"]
+        rows.append({"sizing": summ.parent.name.split("_hdp")[0], "height_over_dp": sc["height_m"] / sc["dp_m"],
+                     "dp_m": sc["dp_m"], "tank_length_m": sc["tank_length_m"], "particles": s["particles"],
+                     "steps": s["steps"], "wall_time_s": s["wall_time_s"], "device": s["device"],
+                     "mean_power_total_w": s["mean_power_total_w"], "theta_amplitude_rad": s["theta_amplitude_rad"][0],
+                     "capture_factor": s["capture_factor"], "power_window_s": s["power_window_s"], "estimated": False})
+    for sizing in sorted({r["sizing"] for r in rows}):
+        own = [r for r in rows if r["sizing"] == sizing and not r["estimated"]]
+        est = {key: richardson([r["dp_m"] for r in own], [r[key] for r in own]) for key, _ in METRICS}
+        if all(v is not None for v in est.values()):
+            rows.append({"sizing": sizing, "height_over_dp": math.inf, "dp_m": 0.0, "tank_length_m": own[0]["tank_length_m"],
+                         "device": "Richardson extrapolation", "estimated": True,
+                         **{key: v[0] for key, v in est.items()}, **{f"{key}_order": v[1] for key, v in est.items()}})
+    return rows
+
+
+def plot(out: Path, rows: list[dict], title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
+    for ax, (key, label) in zip(axes, METRICS):
+        for sizing, colour in (("sized", "tab:blue"), ("experiment", "tab:orange")):
+            own = sorted((r for r in rows if r["sizing"] == sizing and not r["estimated"]), key=lambda r: r["wall_time_s"])
+            if not own:
+                continue
+            ax.plot([r["wall_time_s"] for r in own], [r[key] for r in own], "o-", color=colour,
+                    label=f"{sizing} tank ({own[0]['tank_length_m']:.1f} m)")
+            for r in own:
+                ax.annotate(f"H/dp {r['height_over_dp']:.0f}", (r["wall_time_s"], r[key]), textcoords="offset points",
+                            xytext=(4, 4), fontsize=7)
+            for r in (r for r in rows if r["sizing"] == sizing and r["estimated"]):
+                ax.plot([own[-1]["wall_time_s"]], [r[key]], "o", mfc="none", color=colour, label=f"{sizing}: Richardson estimate")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.axvline(4 * 3600, color="grey", ls="--", lw=1)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title(title, fontsize=9)
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel("wall time (s)  [dashed: the paper's 4 h at dp 0.002 m, RTX 3090]")
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=130)
+    output._atomic_write_bytes(out / "flap_convergence.png", buf.getvalue())
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--wc", type=int, default=4, choices=range(1, 7))
+    ap.add_argument("--shape", default="rectangular")
+    ap.add_argument("--damping", type=float, default=20.0, help="PTO damping, N m s/rad per m")
+    ap.add_argument("--hdp", default="10,15,20")
+    ap.add_argument("--sizing", default="sized,experiment")
+    ap.add_argument("--device", default=None)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--max-wall-s", type=float, default=math.inf)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--plot-only", action="store_true")
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    extra = ["flaps.count=1", f"flaps.shape={a.shape}", f"pto.damping={a.damping}"] + a.set
+    if not a.plot_only:
+        run_series(a.wc, [float(x) for x in a.hdp.split(",")], a.sizing.split(","), a.device, out, a.max_wall_s, extra)
+    rows = collect(out)
+    if not rows:
+        print("no finished runs yet")
+        return 0
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=keys)
+    w.writeheader()
+    w.writerows(rows)
+    output.write_text(out / "results.csv", buf.getvalue())
+    plot(out, rows, f"WC{a.wc}, {a.shape}, nu = {a.damping:g}: convergence against cost ({rows[0]['device']})")
+    for r in rows:
+        print({k: r.get(k) for k in ("sizing", "height_over_dp", "wall_time_s", "mean_power_total_w", "theta_amplitude_rad", "estimated")})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

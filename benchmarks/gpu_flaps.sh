@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# One device call for the flap checks (issue 4): free decay at paper scale, then the start of the
+# convergence series (WC4, rectangular, nu = 20, single flap), resumable in scratch/ across warm calls.
+# Usage on the GPU machine: bash benchmarks/gpu_flaps.sh OUT [HDP_LIST] [MAX_WALL_S]
+set -uo pipefail
+out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}
+export PYTHONUNBUFFERED=1
+mkdir -p "$out" scratch
+nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
+if [ ! -f scratch/free_decay/summary.json ]; then
+  python3 -m solver.cli run configs/validation/free_decay.yaml --device cuda --no-progress --out scratch/free_decay \
+    > "$out/free_decay.log" 2>&1
+fi
+python3 - scratch/free_decay/summary.json <<'PY' | tee "$out/free_decay.txt"
+import json, sys
+s = json.load(open(sys.argv[1]))
+print(json.dumps({k: s.get(k) for k in ("particles", "steps", "wall_time_s", "device", "diverged", "natural_period_s",
+                                         "period_ratio_to_estimate", "log_decrement", "damping_ratio", "estimate")}))
+PY
+python3 benchmarks/flap_convergence.py --wc 4 --hdp "$hdps" --sizing sized,experiment --device cuda \
+  --out scratch/flap_wc4 --max-wall-s "$budget" 2>&1 | grep -v "^Module" | tee "$out/convergence.txt"
+tar czf "$out/flaps.tgz" --exclude='*.npz' -C scratch free_decay flap_wc4

@@ -1,0 +1,33 @@
+"""The flap convergence sweep's collection, Richardson rows and table on synthetic summaries."""
+
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path("benchmarks").resolve()))
+spec = importlib.util.spec_from_file_location("flap_convergence", Path("benchmarks/flap_convergence.py"))
+fc = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(fc)
+
+
+def fake_run(folder: Path, dp: float, power: float, theta: float):
+    folder.mkdir(parents=True)
+    s = {"diverged": False, "particles": int(1 / dp**2), "steps": int(1 / dp), "wall_time_s": 1 / dp**2.5, "device": "test",
+         "wave_scene": {"height_m": 0.147, "dp_m": dp, "tank_length_m": 15.4},
+         "mean_power_total_w": power, "theta_amplitude_rad": [theta], "capture_factor": power / 100, "power_window_s": [10, 19]}
+    (folder / "summary.json").write_text(json.dumps(s))
+
+
+def test_collect_extrapolates_power_and_angle(tmp_path):
+    for hdp in (10, 15, 20):
+        dp = 0.147 / hdp
+        fake_run(tmp_path / f"sized_hdp{hdp}", dp, 5.0 - 40 * dp**2, 0.2 - 3 * dp**2)
+    rows = fc.collect(tmp_path)
+    est = [r for r in rows if r["estimated"]]
+    assert len(rows) == 4 and len(est) == 1
+    assert est[0]["mean_power_total_w"] == pytest.approx(5.0, rel=1e-6)
+    assert est[0]["theta_amplitude_rad"] == pytest.approx(0.2, rel=1e-6)
+    assert est[0]["mean_power_total_w_order"] == pytest.approx(2.0, rel=1e-4)

@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import json
 import math
 import sys
 from pathlib import Path
@@ -24,7 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from speed_accuracy import richardson, run_series  # noqa: E402
+from speed_accuracy import finished_runs, richardson, run_series  # noqa: E402
 
 from solver import output  # noqa: E402
 
@@ -33,15 +32,8 @@ METRICS = (("mean_power_total_w", "P_e (W/m)"), ("theta_amplitude_rad", "angle a
 
 def collect(out: Path) -> list[dict]:
     rows = []
-    for summ in sorted(out.glob("*_hdp*/summary.json")):
-        s = json.loads(summ.read_text())
-        if s.get("diverged") or "mean_power_total_w" not in s:
-            continue
-        sc = s["wave_scene"]
-        rows.append({"sizing": summ.parent.name.split("_hdp")[0], "height_over_dp": sc["height_m"] / sc["dp_m"],
-                     "dp_m": sc["dp_m"], "tank_length_m": sc["tank_length_m"], "particles": s["particles"],
-                     "steps": s["steps"], "wall_time_s": s["wall_time_s"], "device": s["device"],
-                     "mean_power_total_w": s["mean_power_total_w"], "theta_amplitude_rad": s["theta_amplitude_rad"][0],
+    for s, base in finished_runs(out, "mean_power_total_w"):
+        rows.append({**base, "mean_power_total_w": s["mean_power_total_w"], "theta_amplitude_rad": s["theta_amplitude_rad"][0],
                      "capture_factor": s["capture_factor"], "power_window_s": s["power_window_s"], "estimated": False})
     for sizing in sorted({r["sizing"] for r in rows}):
         own = [r for r in rows if r["sizing"] == sizing and not r["estimated"]]

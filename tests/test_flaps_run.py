@@ -5,7 +5,6 @@ scene, not an accuracy case), one 0.14 m flap with nu = 0.5 N m s/rad, 2 s simul
 """
 
 import csv
-import math
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""The ``owsc`` command: ``owsc run CONFIG``, ``owsc bench``, ``owsc config-table``.
+"""The ``owsc`` command: ``owsc run CONFIG``, ``owsc grid GRID``, ``owsc bench``, ``owsc config-table``.
 
 Exit codes: 0 done, 1 the simulation diverged (its summary is still written), 2 bad input.
 """
@@ -79,6 +79,41 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_grid(args) -> int:
+    """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones."""
+    from .grid import expand_grid
+    from .runner import CHECKPOINT, run_case
+
+    runs = [r for r in expand_grid(args.grid) if all(s in r.name for s in args.only)]
+    if not runs:
+        raise ConfigError("--only", f"no run of {args.grid} matches {args.only}")
+    if args.list:
+        for r in runs:
+            print(r.name, "  owsc run", r.config_path, " ".join(f"--set {o}" for o in r.overrides + tuple(args.set)))
+        print(f"{len(runs)} runs", file=sys.stderr)
+        return 0
+    device = resolve_device(args.device)
+    root = Path(args.out)
+    done = diverged = 0
+    for i, r in enumerate(runs):
+        folder = root / r.name
+        if (folder / "summary.json").is_file():
+            done += 1
+            continue
+        resume = (folder / CHECKPOINT).is_file()
+        cfg = load_config(r.config_path, list(r.overrides) + args.set + ["run.progress=false"])
+        print(f"[{i + 1}/{len(runs)}] {'resuming' if resume else 'running'} {r.name}", file=sys.stderr)
+        folder.mkdir(parents=True, exist_ok=True)
+        try:
+            run_case(cfg, folder, device=device, resume=resume)
+            done += 1
+        except SimulationDiverged as exc:
+            diverged += 1
+            print(f"  diverged: {exc}", file=sys.stderr)
+    print(json.dumps({"runs": len(runs), "finished": done, "diverged": diverged, "out": str(root)}))
+    return 0
+
+
 def cmd_bench(args) -> int:
     from .bench import run_bench
     from .output import write_json
@@ -108,6 +143,16 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--out", default=None, help="output folder (must be new or empty; default runs/CONFIG/TIMESTAMP)")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
+
+    grid = sub.add_parser("grid", help="list or run the runs of a case grid (e.g. configs/paper/grid.yaml)")
+    grid.add_argument("grid", help="grid YAML file")
+    grid.add_argument("--list", action="store_true", help="print each run's name and command, run nothing")
+    grid.add_argument("--only", action="append", default=[], metavar="TEXT",
+                      help="keep runs whose name contains TEXT (repeatable: all must match), e.g. --only single --only wc-4_")
+    grid.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override for every run")
+    grid.add_argument("--device", default=None, help="cpu or cuda (default: cuda when present, else cpu)")
+    grid.add_argument("--out", default="runs/grid", help="folder of the runs, one sub-folder each (default runs/grid)")
+    grid.set_defaults(func=cmd_grid)
 
     bench = sub.add_parser("bench", help="particle-steps per second at several sizes")
     bench.add_argument("--device", default=None, help="cpu or cuda (default: cuda when present, else cpu)")

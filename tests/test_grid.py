@@ -25,3 +25,24 @@ def test_bad_grid_names_the_field(tmp_path):
     with pytest.raises(ConfigError) as info:
         expand_grid(p)
     assert info.value.field == "grid.axes.flaps.shape"
+
+
+def test_grid_runs_and_a_rerun_repeats_nothing(tmp_path, capsys):
+    import json
+
+    from solver.cli import main
+
+    grid = tmp_path / "g.yaml"
+    grid.write_text("base: configs/tiny/single_flap.yaml\naxes:\n  pto.damping: [0.5, 2.0]\n")
+    out = tmp_path / "runs"
+    args = ["grid", str(grid), "--out", str(out), "--device", "cpu", "--set", "run.duration_s=0.1"]
+    assert main(args) == 0
+    first = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert first == {"runs": 2, "finished": 2, "diverged": 0, "out": str(out)}
+    stamps = {p: p.stat().st_mtime_ns for p in out.glob("*/summary.json")}
+    assert len(stamps) == 2
+    assert main(args) == 0  # everything finished: nothing is run again
+    assert {p: p.stat().st_mtime_ns for p in out.glob("*/summary.json")} == stamps
+    from solver.config import load_config
+
+    assert load_config(out / "run_damping-2" / "config.yaml").pto.damping == [2.0]

@@ -45,3 +45,19 @@ def test_absorbed_power_below_the_incident_flux(tiny_run):
     assert 0 < s["capture_factor"] < 0.5  # single flap: 2D bound for a body radiating both ways
     assert s["capture_factor_per_flap"] == [pytest.approx(s["capture_factor"])]
     assert s["mean_power_total_w"] == pytest.approx(sum(s["mean_power_w"]))
+
+
+def test_dual_flaps_report_each_flap(tmp_path):
+    # Two flaps 1 L apart (the paper's middle spacing): per-flap lists, totals, and a longer sized tank.
+    cfg = load_config("configs/tiny/single_flap.yaml", ["flaps.count=2", "flaps.spacing_wavelengths=1.0",
+                                                        "pto.damping=[0.5, 1.0]", "run.duration_s=1.8"])
+    s = run_case(cfg, tmp_path, device="cpu")
+    sc = s["wave_scene"]
+    assert sc["flaps_x_m"][1] - sc["flaps_x_m"][0] == pytest.approx(sc["wavelength_m"])
+    assert sc["tank_length_m"] == pytest.approx(4.5 * sc["wavelength_m"])  # 1 L + 1 L between + 1 L + 1.5 L
+    assert len(s["mean_power_w"]) == 2 and len(s["theta_amplitude_rad"]) == 2
+    assert s["mean_power_total_w"] == pytest.approx(sum(s["mean_power_w"]))
+    assert s["capture_factor"] == pytest.approx(sum(s["capture_factor_per_flap"]))
+    with open(tmp_path / "timeseries.csv") as fh:
+        header = fh.readline().strip().split(",")
+    assert {"theta_1_rad", "power_1_w", "energy_1_j"} <= set(header)

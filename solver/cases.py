@@ -309,6 +309,7 @@ class Waves(CaseState):
     def _flap_summary(self, t) -> dict:
         """Power and capture factor over the last whole periods (at most 5) of the run."""
         from . import wave_analysis as wa
+        from .flap_power import power_summary
 
         sc, T = self.scene, self.scene.period_s
         rows = np.array(self.flap_rows)
@@ -316,32 +317,16 @@ class Waves(CaseState):
         col = {k: rows[:, j * nf:(j + 1) * nf] for j, k in enumerate(FLAP_FIELDS)}
         # Last 5 whole periods, none of them before the waves reach the last flap (+ 2 T to settle).
         steady = sc.ramp_s + max(sc.flaps_x_m) / sc.group_velocity_m_s + 2 * T
-        start = max(t[-1] - 5 * T, min(steady, t[-1] - 2 * T))
-        window = wa.whole_periods_window(t, T, start, t[-1] + 1e-9)
-        out = {"power_window_s": None, "power_note": "run too short for 2 whole periods after the transient"}
-        if window.sum() < 2:
+        out = power_summary(t, col["angle_rad"], col["energy_j"], col["pto_damping"], T,
+                            min(steady, t[-1] - 2 * T))
+        if out["power_periods"] == 0:
             return out
-        tw = t[window]
-        span = tw[-1] - tw[0]
-        periods = int(round(span / T))
-        if periods < 1:
-            return out
-        i0, i1 = np.nonzero(window)[0][[0, -1]]
-        mean_power = (col["energy_j"][i1] - col["energy_j"][i0]) / span
-        omega = 2 * np.pi / T
-        theta_amp, eq15 = [], []
-        for f in range(nf):
-            _, amps = wa.harmonic_fit(tw, col["angle_rad"][window, f], T)
-            theta_amp.append(float(abs(amps[0])))
-            eq15.append(float(0.5 * omega**2 * col["pto_damping"][i1, f] * abs(amps[0]) ** 2))
+        out["power_window_steady"] = bool(out["power_window_s"][0] >= steady - 1e-9)  # False: a short run
+        mean_power = np.array(out["mean_power_w"])
         flux = sc.energy_flux_w_m  # E_i C_g with the target height, B = 1 m
-        out = {"power_window_s": [float(tw[0]), float(tw[-1])], "power_periods": periods,
-               "power_note": "mean over whole periods from the absorbed-energy counter (sum of nu Omega^2 dt)",
-               "mean_power_w": [float(v) for v in mean_power], "mean_power_total_w": float(mean_power.sum()),
-               "mean_power_eq15_w": eq15, "theta_amplitude_rad": theta_amp,
-               "capture_factor": float(mean_power.sum() / flux),
-               "capture_factor_per_flap": [float(v / flux) for v in mean_power],
-               "incident_energy_flux_w_m": flux}
+        out.update({"capture_factor": float(mean_power.sum() / flux),
+                    "capture_factor_per_flap": [float(v / flux) for v in mean_power],
+                    "incident_energy_flux_w_m": flux})
         refl = sc.reflection_gauges
         if len(refl) >= 2 and self.t:
             eta = np.array(self.eta)

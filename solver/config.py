@@ -233,7 +233,7 @@ def _coerce(value: Any, tp, path: str, meta: dict):
         return value
     if origin is list:
         (item_tp,) = typing.get_args(tp)
-        if isinstance(value, (int, float)) and not isinstance(value, bool) and item_tp in (int, float):
+        if item_tp in (int, float) and not isinstance(value, (list, bool)):
             value = [value]  # a single number stands for a one-item list (e.g. --set pto.damping=40)
         if not isinstance(value, list):
             raise ConfigError(path, f"must be a list, got {value!r}")

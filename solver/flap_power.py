@@ -1,0 +1,40 @@
+"""Time-averaged PTO power over whole wave periods (numpy): the energy counter and eq. (15).
+
+The mean absorbed power is the rise of the absorbed-energy counter (the sum of nu Omega^2 dt taken
+every step) over n whole periods ending at the last sample, n <= ``max_periods`` and none of them
+before ``steady_from_s``; the counter is interpolated at the window's start, so the window is whole
+periods long whatever the sampling. Eq. (15) of the paper, P = 1/2 omega^2 nu theta_w^2, uses the
+first-harmonic amplitude of the angle over the same window; the two agree for a sinusoidal motion.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .wave_analysis import harmonic_fit
+
+
+def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_from_s: float,
+                  max_periods: int = 5) -> dict:
+    """Per flap (columns of the 2D arrays): mean power (W/m), eq. (15) power, angle amplitude, window."""
+    t = np.asarray(t_s, float)
+    angle, energy, damping = (np.atleast_2d(np.asarray(a, float).T).T for a in (angle_rad, energy_j, damping))
+    t_end = t[-1]
+    start = max(steady_from_s, t_end - max_periods * period_s)
+    n = int(math.floor((t_end - start) / period_s + 1e-9))
+    if n < 1:
+        return {"power_window_s": None, "power_periods": 0,
+                "power_note": "run too short: no whole period after the transient"}
+    t0 = t_end - n * period_s
+    span = n * period_s
+    mean_power = [(energy[-1, f] - np.interp(t0, t, energy[:, f])) / span for f in range(energy.shape[1])]
+    window = t >= t0 - 1e-9
+    omega = 2 * math.pi / period_s
+    amps = [abs(harmonic_fit(t[window], angle[window, f], period_s)[1][0]) for f in range(angle.shape[1])]
+    return {"power_window_s": [float(t0), float(t_end)], "power_periods": n,
+            "power_note": "mean over whole periods from the absorbed-energy counter (sum of nu Omega^2 dt)",
+            "mean_power_w": [float(p) for p in mean_power], "mean_power_total_w": float(sum(mean_power)),
+            "mean_power_eq15_w": [float(0.5 * omega**2 * damping[-1, f] * a**2) for f, a in enumerate(amps)],
+            "theta_amplitude_rad": [float(a) for a in amps]}

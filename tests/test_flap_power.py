@@ -1,0 +1,42 @@
+"""Mean PTO power over whole periods: energy counter against eq. (15) on exact sinusoids."""
+
+import math
+
+import numpy as np
+import pytest
+
+from solver.flap_power import power_summary
+
+
+def sinusoid(nu, amp, period, t):
+    w = 2 * math.pi / period
+    theta = amp * np.sin(w * t + 0.3)
+    # energy = integral of nu Omega^2 = nu A^2 w^2 (t/2 + sin(2(w t + phi))/(4 w)) - its value at 0
+    e = nu * amp**2 * w**2 * (t / 2 + np.sin(2 * (w * t + 0.3)) / (4 * w))
+    return theta, e - e[0]
+
+
+def test_counter_and_eq15_agree_for_a_sinusoid():
+    T, nu = 1.8, 20.0
+    t = np.arange(0, 20.0 + 1e-9, 0.0713)  # sampling that does not divide the period
+    th1, e1 = sinusoid(nu, 0.2, T, t)
+    th2, e2 = sinusoid(2 * nu, 0.1, T, t)
+    s = power_summary(t, np.column_stack([th1, th2]), np.column_stack([e1, e2]),
+                      np.column_stack([np.full_like(t, nu), np.full_like(t, 2 * nu)]), T, steady_from_s=5.0)
+    exact = [0.5 * nu * 0.2**2 * (2 * math.pi / T) ** 2, 0.5 * 2 * nu * 0.1**2 * (2 * math.pi / T) ** 2]
+    assert s["power_periods"] == 5
+    assert s["power_window_s"][1] - s["power_window_s"][0] == pytest.approx(5 * T)
+    assert s["mean_power_w"] == pytest.approx(exact, rel=2e-3)
+    assert s["mean_power_eq15_w"] == pytest.approx(exact, rel=2e-3)
+    assert s["theta_amplitude_rad"] == pytest.approx([0.2, 0.1], rel=1e-3)
+    assert s["mean_power_total_w"] == pytest.approx(sum(exact), rel=2e-3)
+
+
+def test_window_respects_the_transient():
+    T = 2.0
+    t = np.linspace(0, 9.0, 901)
+    th, e = sinusoid(10.0, 0.1, T, t)
+    s = power_summary(t, th, e, np.full_like(t, 10.0), T, steady_from_s=4.5)
+    assert s["power_periods"] == 2 and s["power_window_s"][0] >= 4.5
+    none = power_summary(t, th, e, np.full_like(t, 10.0), T, steady_from_s=8.0)
+    assert none["power_periods"] == 0 and none["power_window_s"] is None

@@ -142,17 +142,6 @@ def compare_martin_moyce(front: np.ndarray, a: float, g: float, t_max: float = 2
             "martin_moyce_max_abs_rel_error": float(np.max(np.abs(rel))) if len(rel) else None}
 
 
-def surface_from_colour(z: np.ndarray, c: np.ndarray) -> float:
-    """Highest z where the colour function crosses 1/2 (linear between samples); NaN if dry."""
-    wet = np.nonzero(c >= 0.5)[0]
-    if len(wet) == 0:
-        return float("nan")
-    i = wet[-1]
-    if i + 1 >= len(z):
-        return float(z[i])
-    return float(z[i] + (c[i] - 0.5) / (c[i] - c[i + 1]) * (z[i + 1] - z[i]))
-
-
 FLAP_FIELDS = ("angle_rad", "omega_rad_s", "torque_n_m", "energy_j", "pto_damping")
 
 
@@ -182,19 +171,21 @@ class Waves(CaseState):
         self.profile_eta: list[np.ndarray] = []
         self.profile_volume: list[np.ndarray] = []
         self.rest_column = None  # integral of C at each gauge in the still water of t = 0 (m)
+        self._gauges = None
         self.flap_rows: list[list[float]] = []  # per sample: angle, rate, torque, energy, damping of each flap
 
     def extra_sample_times(self) -> list[float]:
         return []
 
     def sample(self, t: float, sim) -> dict:
-        z, c = sim.gauge_columns(self.gauges)
-        c = c[0]
-        surface = np.array([surface_from_colour(z, cg) for cg in c]) - self.depth
-        column = np.trapezoid(c, z, axis=1)
-        if self.rest_column is None:
-            self.rest_column = column.copy()
-        volume = column - self.rest_column
+        from .wave_gauges import WaveGauges
+
+        if self._gauges is None:  # first sample (t = 0) fixes the rest column, or a resumed run brings it
+            rest = None if self.rest_column is None else np.asarray(self.rest_column)[None, :]
+            self._gauges = WaveGauges(sim, self.gauges, rest)
+            self.rest_column = self._gauges.rest_column[0].copy()
+        read = self._gauges.read()
+        surface, volume = read["surface_m"][0], read["volume_m"][0]  # tank 0
         surface, profile_surface = surface[:self.n_main], surface[self.n_main:]
         volume, profile_volume = volume[:self.n_main], volume[self.n_main:]
         self.t.append(t)

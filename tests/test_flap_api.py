@@ -39,3 +39,18 @@ def test_bad_damping_is_refused(sim):
         sim.set_pto_damping(-1.0)
     with pytest.raises(ValueError, match="PTO damping"):
         sim.set_pto_damping(float("nan"))
+
+
+def test_wave_gauges_read_every_tank(sim):
+    from solver.wave_gauges import WaveGauges
+
+    fresh = Simulator(load_config("configs/tiny/single_flap.yaml", TINY), device="cpu")
+    x0 = fresh.config.tank.x0_m
+    gauges = WaveGauges(fresh, [x0 + 0.3, x0 + 0.6])
+    still = gauges.read()
+    assert still["surface_m"].shape == (2, 2) and np.allclose(still["volume_m"], 0.0)
+    assert np.all(np.abs(still["surface_m"]) < 0.02)  # within a spacing of the still-water level
+    fresh.advance_to(0.6)
+    moved = gauges.read()
+    assert np.max(np.abs(moved["volume_m"])) > 1e-4  # the paddle's first wave has arrived
+    np.testing.assert_allclose(moved["volume_m"][0], moved["volume_m"][1], atol=1e-6)  # identical tanks

@@ -148,3 +148,13 @@ def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
     period = 2 * math.pi * math.sqrt((i_h + i_a) / c) if c > 0 else float("nan")
     return {**hs, "added_inertia_kg_m2": i_a, "inertia_hinge_kg_m2": i_h, "natural_period_s": period,
             "source": "I_a = 9/8 pi rho (l_w/2)^4, flat plate about one end (Newman 1977); C from buoyancy and weight"}
+
+
+CHATTER_LIMIT = 0.5  # measured: 0.58 chattered (nu = 0), 0.41 did not (docs/flaps.md)
+
+
+def chatter_number(f: FlapsConfig, dp_m: float, coef_h: float, cfl: float, rho0: float = 1000.0) -> float:
+    """chi = CFL sqrt(rho l^3 h / (3 I_h)): the fluid's acoustic stiffness on the flap, rho c0^2 l^3 / (3 h),
+    against its inertia, times the time step CFL h / c0. Large chi: a light flap may chatter undamped."""
+    h = coef_h * math.sqrt(2.0) * dp_m
+    return cfl * math.sqrt(rho0 * f.length_m**3 * h / (3 * properties(f).inertia_hinge_kg_m2))

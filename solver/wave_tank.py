@@ -144,6 +144,14 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         amps, omegas = [stroke / 2], [omega]
         generation = "first-order piston (Biesel transfer function)"
 
+    warnings_list = list(validity.warnings)
+    if f.count:
+        from .flaps import CHATTER_LIMIT, chatter_number
+
+        chi = chatter_number(f, dp, cfg.sph.coef_h, cfg.sph.cfl, cfg.sph.rho0_kg_m3)
+        if chi > CHATTER_LIMIT:
+            warnings_list.append(f"flap chatter number {chi:.2f} > {CHATTER_LIMIT}: this light flap may chatter "
+                                 "when the PTO damping is 0 (finer dp or a heavier flap lowers it; docs/flaps.md)")
     height = max(cfg.tank.height_m, d + 3 * H)
     resolved = _replace(
         cfg,
@@ -166,5 +174,5 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         paddle_kind=w.paddle, paddle_amplitudes=amps,
         paddle_omegas_rad_s=omegas, ramp_s=w.ramp_periods * T,
         paddle_phases_rad=phases if phases is not None else [0.0] * len(amps), generation=generation,
-        validity_warnings=validity.warnings)
+        validity_warnings=warnings_list)
     return resolved, scene

@@ -47,3 +47,12 @@ def test_turned_start_keeps_the_body_frame_and_clears_the_fluid():
     assert d.min() > 0.5 * 0.01
     assert (lay.kind == KIND_WALL).sum() == (upright.kind == KIND_WALL).sum()
     assert math.isclose(lay.water_depth_m, upright.water_depth_m)
+
+
+def test_light_flap_chatter_warning():
+    from solver.wave_tank import resolve_wave_scene
+
+    _, tiny = resolve_wave_scene(load_config("configs/tiny/single_flap.yaml"))
+    assert any("chatter number 0.58" in w for w in tiny.validity_warnings)  # chattered with nu = 0 on the CPU
+    _, paper = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["flaps.count=1"]))
+    assert not any("chatter" in w for w in paper.validity_warnings)  # 0.24 at H/dp 15

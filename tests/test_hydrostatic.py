@@ -49,7 +49,7 @@ def test_tank_far_from_origin_behaves_like_tank_at_origin():
 
 def test_gauges_read_still_water():
     """Both gauge readings of a still tank: the C = 1/2 surface at the depth, the column integral = depth."""
-    from solver.cases import surface_from_colour
+    from solver.wave_gauges import surface_from_colour
     from solver.simulator import Simulator
 
     cfg = hydrostatic("settling.duration_s=0.2", "run.duration_s=0.5")

@@ -71,10 +71,7 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
     axes[0].set_title(title, fontsize=9)
     axes[1].set_xscale("log")
     axes[1].set_xlabel("wall time (s)  [dashed: the paper's 4 h at dp 0.002 m, RTX 3090]")
-    buf = io.BytesIO()
-    fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=130)
-    output._atomic_write_bytes(out / "flap_convergence.png", buf.getvalue())
+    output.write_png(out / "flap_convergence.png", fig)
 
 
 def main(argv=None) -> int:

@@ -11,7 +11,6 @@ cells are blank. Boundary particles (walls, flaps) are drawn in grey.
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import sys
 from pathlib import Path
@@ -97,10 +96,7 @@ def main(argv=None) -> int:
     axes[1].set_xlabel("x (m)")
     t = summary.get("sim_time_s")
     axes[0].set_title(f"{snap.name}" + (f", t = {t:.2f} s" if t is not None and snap.suffix == '.npz' else ""), fontsize=9)
-    buf = io.BytesIO()
-    fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=130)
-    output._atomic_write_bytes(Path(a.out), buf.getvalue())
+    output.write_png(Path(a.out), fig)
     return 0
 
 

@@ -7,7 +7,6 @@ Each RUN_DIR is an `owsc run` folder of a `case: waves` run (its summary.json ho
 
 from __future__ import annotations
 
-import io
 import json
 import sys
 from pathlib import Path
@@ -49,10 +48,7 @@ def main(argv: list[str]) -> int:
     ax2.legend(fontsize=7)
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=130)
-    output._atomic_write_bytes(Path(argv[0]), buf.getvalue())
+    output.write_png(Path(argv[0]), fig)
     return 0
 
 

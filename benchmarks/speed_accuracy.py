@@ -151,10 +151,7 @@ def plot(out: Path, rows: list[dict], wc: int) -> None:
     ax.set_title(f"WC{wc}: accuracy against cost ({rows[0]['device']})", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
-    buf = io.BytesIO()
-    fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=130)
-    output._atomic_write_bytes(out / "speed_accuracy.png", buf.getvalue())
+    output.write_png(out / "speed_accuracy.png", fig)
 
 
 def main(argv=None) -> int:

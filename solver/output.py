@@ -82,3 +82,13 @@ def prepare_run_dir(out: str | Path | None, name: str, root: str | Path = "runs"
         except FileExistsError:
             k += 1
             path = base.with_name(f"{stamp}-{k}")
+
+
+def write_png(path: Path, fig, dpi: int = 130) -> None:
+    """A matplotlib figure as PNG, written atomically (tight layout)."""
+    import io
+
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=dpi)
+    _atomic_write_bytes(Path(path), buf.getvalue())

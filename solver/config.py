@@ -148,6 +148,7 @@ class RunConfig:
     block_steps: int = spec(32, "steps", "steps launched (and on CUDA captured in one graph) between host checks", ge=1, le=10000)
     progress: bool = spec(True, "-", "show a progress bar")
     vtk_interval_s: float = spec(0.0, "s", "write vtk/particles_NNNNN.vtk (ParaView) at sample times this far apart; 0 = none", ge=0)
+    vtk_times_s: list[float] | None = spec(None, "s", "also write vtk/particles_tT.vtk at exactly these times (no extra time-series rows)", ge=0)
     checkpoint_every_s: float = spec(120.0, "s wall", "write checkpoint.npz this often (wall-clock) so `owsc run --resume DIR` can continue; 0 = never", ge=0)
     cuda_block_dim: int = spec(256, "threads", "CUDA block size of the two neighbour passes (a tuning knob; no effect on results)", ge=32, le=1024)
 

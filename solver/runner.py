@@ -95,8 +95,15 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
 
     if not resume:
         maybe_vtk(0.0)
+    chosen = sorted(t for t in (cfg.run.vtk_times_s or []) if 0 < t <= cfg.run.duration_s)
     try:
         for index in range(start, len(times)):
+            t_prev = times[index - 1] if index > 0 else 0.0
+            for t_vtk in (t for t in chosen if t_prev < t <= times[index]):
+                from .vtk import write_particles_vtk
+
+                sim.advance_to(t_vtk, on_block=on_block)  # lands exactly on t_vtk; no time-series row
+                write_particles_vtk(out_dir / "vtk" / f"particles_t{t_vtk:.4f}.vtk", sim.particles(), t_vtk)
             sim.advance_to(times[index], on_block=on_block)
             rows.append(case.sample(times[index], sim))
             output.write_csv(out_dir / "timeseries.csv", rows)

@@ -23,3 +23,19 @@ def test_vtk_snapshots_round_trip(tmp_path):
     np.testing.assert_allclose(last["density"], final["rho"])
     np.testing.assert_allclose(last["pressure"], final["pressure"], rtol=1e-5, atol=1e-2)
     assert files[0].read_bytes().startswith(b"# vtk DataFile Version 3.0")
+
+
+def test_vtk_at_chosen_times_adds_no_rows(tmp_path):
+    import csv
+
+    cfg = load_config("configs/validation/dam_break.yaml", ["sph.dp=0.02", "run.duration_s=0.04",
+                                                            "run.output_interval_s=0.01", "run.vtk_times_s=[0.013, 0.04]",
+                                                            "run.progress=false"])
+    run_case(cfg, tmp_path)
+    names = sorted(f.name for f in (tmp_path / "vtk").glob("particles_*.vtk"))
+    assert names == ["particles_t0.0130.vtk", "particles_t0.0400.vtk"]
+    with open(tmp_path / "timeseries.csv") as fh:
+        times = [float(r["t_s"]) for r in csv.DictReader(fh)]
+    assert times == [0.0, 0.01, 0.02, 0.03, 0.04]
+    last = read_particles_vtk(tmp_path / "vtk" / "particles_t0.0400.vtk")
+    np.testing.assert_allclose(last["pos"], np.load(tmp_path / "particles_final.npz")["pos"])

@@ -7,9 +7,12 @@ out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}
 export PYTHONUNBUFFERED=1
 mkdir -p "$out" scratch
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
-if [ ! -f scratch/free_decay/summary.json ]; then
+if [ -f scratch/free_decay/checkpoint.npz ] && [ ! -f scratch/free_decay/summary.json ]; then
+  python3 -m solver.cli run --resume scratch/free_decay --device cuda > "$out/free_decay.log" 2>&1
+elif [ ! -f scratch/free_decay/summary.json ]; then
+  rm -rf scratch/free_decay
   python3 -m solver.cli run configs/validation/free_decay.yaml --device cuda --no-progress --out scratch/free_decay \
-    > "$out/free_decay.log" 2>&1
+    --set run.checkpoint_every_s=60 > "$out/free_decay.log" 2>&1
 fi
 python3 - scratch/free_decay/summary.json <<'PY' | tee "$out/free_decay.txt"
 import json, sys

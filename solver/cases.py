@@ -351,6 +351,28 @@ class Waves(CaseState):
         return out
 
 
+def first_swing(t: np.ndarray, theta: np.ndarray) -> dict:
+    """Natural period and decay from the first swing of a released flap (before reflections return).
+
+    Period: twice the time between the first two zero crossings. Log decrement per cycle: twice
+    ln(|first extreme| / |second extreme|), the extremes being the release angle (or the first
+    peak) and the peak of the opposite sign after the first crossing; damping ratio from it.
+    """
+    sign = np.sign(theta)
+    cross_idx = np.nonzero(sign[:-1] * sign[1:] < 0)[0]
+    out: dict = {}
+    if len(cross_idx) < 2:
+        return out
+    tc = [float(t[i] + theta[i] / (theta[i] - theta[i + 1]) * (t[i + 1] - t[i])) for i in cross_idx[:2]]
+    a0 = float(np.max(np.abs(theta[:cross_idx[0] + 1])))
+    a1 = float(np.max(np.abs(theta[cross_idx[0] + 1:cross_idx[1] + 1])))
+    delta = 2 * math.log(a0 / a1)
+    out.update({"natural_period_s": 2 * (tc[1] - tc[0]), "zero_crossings_s": tc, "first_extremes_rad": [a0, a1],
+                "log_decrement": delta, "damping_ratio": delta / math.sqrt(4 * math.pi**2 + delta**2),
+                "analysis": "first swing: period = 2 x (second - first zero crossing); decrement from the first two extremes"})
+    return out
+
+
 class FreeDecay(CaseState):
     """Kicked flaps in still water: natural period and decay rate against the added-inertia estimate."""
 
@@ -380,21 +402,11 @@ class FreeDecay(CaseState):
         rows = np.array(self.rows)
         t, theta = rows[:, 0], rows[:, 1]
         out = {"estimate": est, "water_depth_m": self.depth}
-        # Period from successive down-crossings (the kick starts the angle upwards), decay from peaks.
-        idx = np.nonzero((theta[:-1] > 0) & (theta[1:] <= 0))[0]
-        cross = t[idx] + theta[idx] / (theta[idx] - theta[idx + 1]) * (t[idx + 1] - t[idx])
-        peaks = [i for i in range(1, len(theta) - 1) if theta[i] > theta[i - 1] and theta[i] >= theta[i + 1] and theta[i] > 0]
-        if len(cross) >= 2:
-            period = float(np.mean(np.diff(cross)))
-            out.update({"natural_period_s": period, "period_ratio_to_estimate": period / est["natural_period_s"],
-                        "down_crossings_s": [float(c) for c in cross]})
-        if len(peaks) >= 2:
-            amps = theta[peaks]
-            delta = float(np.mean(np.log(amps[:-1] / amps[1:])))
-            out.update({"log_decrement": delta, "damping_ratio": delta / math.sqrt(4 * math.pi**2 + delta**2),
-                        "peak_angles_rad": [float(a) for a in amps]})
+        out.update(first_swing(t, theta))
+        if "natural_period_s" in out:
+            out["period_ratio_to_estimate"] = out["natural_period_s"] / est["natural_period_s"]
         if "natural_period_s" not in out:
-            out["note"] = "fewer than two whole oscillations recorded: run longer"
+            out["note"] = "the angle did not cross zero twice: overdamped, or run longer"
         return out
 
 

@@ -403,7 +403,10 @@ class FreeDecay(CaseState):
         t, theta = rows[:, 0], rows[:, 1]
         out = {"estimate": est, "water_depth_m": self.depth}
         out.update(first_swing(t, theta))
-        if "natural_period_s" in out:
+        below = np.nonzero(np.abs(theta) <= abs(theta[0]) / math.e)[0] if theta[0] != 0 else []
+        if len(below):  # how fast an overdamped flap creeps back
+            out["time_to_one_over_e_s"] = float(t[below[0]])
+        if "natural_period_s" in out and est["natural_period_s"] is not None:
             out["period_ratio_to_estimate"] = out["natural_period_s"] / est["natural_period_s"]
         if "natural_period_s" not in out:
             out["note"] = "the angle did not cross zero twice: overdamped, or run longer"

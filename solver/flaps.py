@@ -131,6 +131,40 @@ def hydrostatics(f: FlapsConfig, depth_m: float, dp_sample: float = 1e-3) -> dic
             "submerged_length_m": float(min(L, max(depth_m - hb, 0.0)))}
 
 
+def radiation_coefficients(hinge_height_m: float, depth_m: float, omega: float, local_modes: int = 200,
+                           rho: float = 1000.0, g: float = 9.81) -> dict:
+    """Added inertia A and radiation damping B (per m, both sides) of a thin flap rotating about a hinge.
+
+    Linear potential flow in a channel of depth d: the flap is the plane x = 0 from the hinge to the
+    free surface, moving as X = theta (z - z_h), the base below the hinge fixed; each side radiates
+    phi = sum_j c_j cosh(k_j (z + d)) e^{-i k_j x} (progressive k_0, evanescent k_j = -i kappa_j, as
+    the wavemaker problem). With F_j = int f C_j dz and N_j = int C_j^2 dz:
+    A = 2 rho sum_{j>=1} F_j^2 / (kappa_j N_j), B = 2 rho omega F_0^2 / (k_0 N_0); the radiated wave
+    amplitude per side is a = omega^2 theta F_0 cosh(k_0 d) / (g k_0 N_0).
+    """
+    from .wave_theory import wavenumber
+    from .wavemaker_second_order import evanescent_wavenumbers
+
+    h = depth_m
+    k0 = float(wavenumber(2 * math.pi / omega, h, g))
+    kap = evanescent_wavenumbers(omega, h, local_modes, g)
+    nq = max(400, 8 * (local_modes + 1))
+    x, w = np.polynomial.legendre.leggauss(nq)
+    zb = hinge_height_m  # integrate over s = z + d from the hinge to the surface
+    s = zb + 0.5 * (h - zb) * (x + 1)
+    ws = 0.5 * (h - zb) * w
+    f = s - zb  # horizontal displacement per unit angle
+    F0 = float(np.sum(f * np.cosh(k0 * s) * ws))
+    N0 = (math.sinh(2 * k0 * h) + 2 * k0 * h) / (4 * k0)
+    Fj = np.cos(np.outer(kap, s)) @ (f * ws)
+    Nj = (np.sin(2 * kap * h) / (2 * kap) + h) / 2
+    added = 2 * rho * float(np.sum(Fj**2 / (kap * Nj)))
+    damping = 2 * rho * omega * F0**2 / (k0 * N0)
+    amp_per_rad = omega**2 * abs(F0) * math.cosh(k0 * h) / (g * k0 * N0)
+    return {"added_inertia_kg_m2": added, "radiation_damping_n_m_s": damping, "wave_amplitude_per_rad_m": amp_per_rad,
+            "wavenumber_rad_m": k0}
+
+
 def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
     """Natural period T = 2 pi sqrt((I_h + I_a) / C) of small free oscillations.
 
@@ -145,9 +179,29 @@ def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
     i_a = 9 / 8 * math.pi * 1000.0 * a**4
     i_h = properties(f).inertia_hinge_kg_m2
     c = hs["stiffness_n_m_rad"]
-    period = 2 * math.pi * math.sqrt((i_h + i_a) / c) if c > 0 else float("nan")
-    return {**hs, "added_inertia_kg_m2": i_a, "inertia_hinge_kg_m2": i_h, "natural_period_s": period,
-            "source": "I_a = 9/8 pi rho (l_w/2)^4, flat plate about one end (Newman 1977); C from buoyancy and weight"}
+    period = 2 * math.pi * math.sqrt((i_h + i_a) / c) if c > 0 else None  # None: no restoring moment
+    out = {**hs, "added_inertia_kg_m2": i_a, "inertia_hinge_kg_m2": i_h, "natural_period_s": period,
+           "source": "I_a = 9/8 pi rho (l_w/2)^4, flat plate about one end (Newman 1977); C from buoyancy and weight"}
+    top = f.hinge_height_m + f.length_m
+    if c > 0 and top >= 0.94 * depth_m:
+        # The flap reaches the surface or comes within 6 % of the depth of it: treat it as surface-piercing.
+        omega = 2 * math.pi / period
+        for _ in range(100):
+            rad = radiation_coefficients(f.hinge_height_m, depth_m, omega)
+            new = math.sqrt(c / (i_h + rad["added_inertia_kg_m2"]))
+            if abs(new - omega) < 1e-10 * omega:
+                break
+            omega = 0.5 * (omega + new)
+        zeta = rad["radiation_damping_n_m_s"] / (2 * omega * (i_h + rad["added_inertia_kg_m2"]))
+        out.update({"natural_period_s": 2 * math.pi / omega if zeta < 1 else None,  # None: overdamped
+                    "undamped_period_s": 2 * math.pi / omega, "overdamped": bool(zeta >= 1),
+                    "added_inertia_kg_m2": rad["added_inertia_kg_m2"],
+                    "radiation_damping_n_m_s": rad["radiation_damping_n_m_s"], "damping_ratio": zeta,
+                    "flat_plate_added_inertia_kg_m2": i_a, "flat_plate_natural_period_s": period,
+                    "source": "thin flap from the hinge to the surface, linear potential flow with 200 evanescent "
+                              "modes, radiating both ways (added inertia and damping at the natural frequency); "
+                              "C from buoyancy and weight"})
+    return out
 
 
 CHATTER_LIMIT = 0.5  # measured: 0.58 chattered (nu = 0), 0.41 did not (docs/flaps.md)

@@ -56,3 +56,28 @@ def test_light_flap_chatter_warning():
     assert any("chatter number 0.58" in w for w in tiny.validity_warnings)  # chattered with nu = 0 on the CPU
     _, paper = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["flaps.count=1"]))
     assert not any("chatter" in w for w in paper.validity_warnings)  # 0.24 at H/dp 15
+
+
+def test_thin_flap_radiation_matches_biesel_and_energy():
+    """Bed-hinged thin flap: the radiated wave per unit angle is Biesel's flap transfer function
+    (published H/S values), and the radiation damping carries exactly the radiated energy flux."""
+    from solver import wave_theory as wt
+
+    d = 0.5
+    for kd in (0.5, 1.0, 2.0):
+        omega = math.sqrt(9.81 * kd / d * math.tanh(kd))
+        r = flaps.radiation_coefficients(0.0, d, omega)
+        # Stroke at the still-water level S = 2 d theta; wave height H = 2 a.
+        assert r["wave_amplitude_per_rad_m"] == pytest.approx(float(wt.flap_height_to_stroke(kd)) * d, rel=1e-6)
+        T = 2 * math.pi / omega
+        cg = float(wt.group_velocity(T, d))
+        flux_both_sides = 2 * 0.5 * 1000 * 9.81 * r["wave_amplitude_per_rad_m"] ** 2 * cg  # per unit angle^2
+        assert 0.5 * r["radiation_damping_n_m_s"] * omega**2 == pytest.approx(flux_both_sides, rel=1e-6)
+        assert r["added_inertia_kg_m2"] > 0
+
+
+def test_tiny_flap_is_overdamped_by_radiation():
+    # The tiny scene's flap (top at 95 % of the depth) radiates so strongly that linear theory
+    # makes it overdamped: on the CPU it creeps back without crossing zero (docs/flaps.md).
+    est = flaps.free_decay_estimate(load_config("configs/tiny/single_flap.yaml").flaps, 0.2)
+    assert est["overdamped"] and est["damping_ratio"] > 1

@@ -143,16 +143,14 @@ def radiation_coefficients(hinge_height_m: float, depth_m: float, omega: float, 
     amplitude per side is a = omega^2 theta F_0 cosh(k_0 d) / (g k_0 N_0).
     """
     from .wave_theory import wavenumber
-    from .wavemaker_second_order import evanescent_wavenumbers
+    from .wavemaker_second_order import depth_quadrature, evanescent_wavenumbers
 
     h = depth_m
     k0 = float(wavenumber(2 * math.pi / omega, h, g))
     kap = evanescent_wavenumbers(omega, h, local_modes, g)
     nq = max(400, 8 * (local_modes + 1))
-    x, w = np.polynomial.legendre.leggauss(nq)
-    zb = hinge_height_m  # integrate over s = z + d from the hinge to the surface
-    s = zb + 0.5 * (h - zb) * (x + 1)
-    ws = 0.5 * (h - zb) * w
+    zb = hinge_height_m
+    s, ws = depth_quadrature(zb, h, nq)  # s = z + d from the hinge to the surface
     f = s - zb  # horizontal displacement per unit angle
     F0 = float(np.sum(f * np.cosh(k0 * s) * ws))
     N0 = (math.sinh(2 * k0 * h) + 2 * k0 * h) / (4 * k0)

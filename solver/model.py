@@ -15,7 +15,7 @@ import warp as wp
 
 from .config import Config
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
-from .scene import KIND_FLUID, TankLayout, build_tank, sound_speed_m_s
+from .scene import KIND_FLUID, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
 
 DDT_KINDS = {"none": DDT_NONE, "renormalized": DDT_RENORMALIZED, "fourtakas": DDT_FOURTAKAS, "molteni": DDT_MOLTENI}
 MAX_HARMONICS = 4
@@ -195,13 +195,16 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
     bounds = np.array([[fb[0], fb[1], fb[2], lay.grid_hi[1]]] * n_tanks, np.float64)
     origin = np.array([lay.grid_lo] * n_tanks, np.float64)
 
-    pivots = np.array([b.pivot_m for b in lay.bodies] * n_tanks, np.float64).reshape(-1, 2)
-    inertia = np.array([b.inertia_kg_m2 for b in lay.bodies] * n_tanks, np.float32)
-    bmass = np.array([b.mass_kg for b in lay.bodies] * n_tanks, np.float32)
-    cg = np.array([b.cg_m for b in lay.bodies] * n_tanks, np.float32).reshape(-1, 2)
-    limit = np.array([b.angle_limit_rad for b in lay.bodies] * n_tanks, np.float32)
-    pto = np.array([b.pto_damping for b in lay.bodies] * n_tanks, np.float32)
-    motion_kind = np.array([b.motion_kind for b in lay.bodies] * n_tanks, np.int32)
+    def per_body(attr, dtype, width=None):
+        """One entry per body of every tank (tank-major), from the layout's BodyLayout field ``attr``."""
+        a = np.array([getattr(b, attr) for b in lay.bodies] * n_tanks, dtype)
+        return a.reshape(-1, width) if width else a
+
+    pivots = per_body("pivot_m", np.float64, 2)
+    inertia, bmass = per_body("inertia_kg_m2", np.float32), per_body("mass_kg", np.float32)
+    cg, limit = per_body("cg_m", np.float32, 2), per_body("angle_limit_rad", np.float32)
+    pto = per_body("pto_damping", np.float32)
+    motion_kind = per_body("motion_kind", np.int32)
     n_harm = max([MAX_HARMONICS] + [len(b.amplitudes) for b in lay.bodies])
     amp = np.zeros((nb * n_tanks, n_harm), np.float32)
     omg = np.zeros_like(amp)
@@ -232,7 +235,7 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         body_pivot=wp.array(pad(pivots, (2,)), wp.vec2d, device=dev), bodies_per_tank=nb,
         body_inertia=wp.array(pad(inertia), float, device=dev), body_mass=wp.array(pad(bmass), float, device=dev),
         body_cg=wp.array(pad(cg, (2,)), wp.vec2, device=dev), body_angle_limit=wp.array(pad(limit), float, device=dev),
-        flap_bodies=tuple(i for i, b in enumerate(lay.bodies) if b.motion_kind == 3),
+        flap_bodies=tuple(i for i, b in enumerate(lay.bodies) if b.motion_kind == MOTION_HINGED),
     )
     n = model.n
     if lay.start_pos is not None:  # bodies start turned: particles where they are, ref_pos stays the body frame
@@ -243,13 +246,8 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         vel0=wp.zeros(n, wp.vec2, device=dev), rho0=wp.array(rho, float, device=dev),
         pid=wp.array(np.arange(n, dtype=np.int32), wp.int32, device=dev), kind=wp.array(kind, wp.int32, device=dev),
         mass=wp.array(rho * cfg.sph.dp**2, float, device=dev))
-    omega_start = np.zeros(nbt, np.float32)
-    angle_start = np.zeros(nbt, np.float64)
-    for w in range(n_tanks):
-        for b, body in enumerate(lay.bodies):
-            if body.motion_kind == 3:
-                omega_start[w * nb + b] = cfg.flaps.initial_omega_rad_s
-                angle_start[w * nb + b] = cfg.flaps.initial_angle_rad
+    angle_start = pad(per_body("start_angle_rad", np.float64))
+    omega_start = pad(per_body("start_omega_rad_s", np.float32))
     state = State(
         particles=particles,
         clock=wp.zeros(3, wp.float64, device=dev),

@@ -36,6 +36,8 @@ class BodyLayout:
     cg_m: tuple[float, float] = (0.0, 0.0)  # body frame: (across, above the pivot)
     angle_limit_rad: float = 0.0  # 0 = no end stops
     pto_damping: float = 0.0  # N m s/rad per m
+    start_angle_rad: float = 0.0  # hinged bodies: angle and rate at t = 0
+    start_omega_rad_s: float = 0.0
 
 
 @dataclass
@@ -140,7 +142,8 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
             bodies.append(BodyLayout(MOTION_HINGED, (hinge_x, cfg.flaps.hinge_height_m), [], [], [], 0.0,
                                      inertia_kg_m2=props.inertia_hinge_kg_m2, mass_kg=props.mass_kg,
                                      cg_m=props.centre_of_mass_m, angle_limit_rad=cfg.flaps.angle_limit_rad or 0.0,
-                                     pto_damping=damping_value))
+                                     pto_damping=damping_value, start_angle_rad=cfg.flaps.initial_angle_rad,
+                                     start_omega_rad_s=cfg.flaps.initial_omega_rad_s))
             parts += [base, moving]
             kinds += [np.full(len(base), KIND_WALL, np.int32), np.full(len(moving), KIND_HINGED, np.int32)]
             owners += [np.full(len(base), -1, np.int32), np.full(len(moving), len(bodies) - 1, np.int32)]

@@ -54,6 +54,12 @@ def evanescent_wavenumbers(omega: float, depth_m: float, n: int, g: float = G) -
     return out
 
 
+def depth_quadrature(s_lo: float, s_hi: float, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights over s = z + d in [s_lo, s_hi] (m)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return s_lo + 0.5 * (s_hi - s_lo) * (x + 1), 0.5 * (s_hi - s_lo) * w
+
+
 @dataclass
 class SecondOrderStroke:
     """Paddle displacement at the still-water level, X0(t) = Re(xi1 e^{i w t} + xi2 e^{2 i w t}) (m)."""
@@ -92,9 +98,7 @@ def second_order_stroke(height_m: float, period_s: float, depth_m: float, paddle
 
     # Gauss-Legendre over the depth, fine enough to resolve the highest local mode.
     nq = quadrature_points or max(400, 8 * (local_modes + 1))
-    s_nodes, s_w = np.polynomial.legendre.leggauss(nq)
-    s = 0.5 * h * (s_nodes + 1)  # s = z + h in [0, h]
-    ws = 0.5 * h * s_w
+    s, ws = depth_quadrature(0.0, h, nq)  # s = z + h in [0, h]
     if paddle == "piston":
         f, df = np.ones_like(s), np.zeros_like(s)
     else:

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # One device call for the flap checks (issue 4): free decay at paper scale, then the start of the
 # convergence series (WC4, rectangular, nu = 20, single flap), resumable in scratch/ across warm calls.
-# Usage on the GPU machine: bash benchmarks/gpu_flaps.sh OUT [HDP_LIST] [MAX_WALL_S]
+# Usage on the GPU machine: bash benchmarks/gpu_flaps.sh OUT [HDP_LIST] [MAX_WALL_S] [SIZINGS]
+# STOP_AFTER_S=N stops the convergence series after N seconds (the running case keeps its checkpoint).
+# Each convergence run writes VTK snapshots half a period apart near its end; the H/dp 15 sized run's
+# become velocity/vorticity figures (benchmarks/plot_fields.py).
 set -uo pipefail
-out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}
+out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}; sizings=${4:-sized,experiment}
 export PYTHONUNBUFFERED=1
 mkdir -p "$out" scratch
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
@@ -20,6 +23,11 @@ s = json.load(open(sys.argv[1]))
 print(json.dumps({k: s.get(k) for k in ("particles", "steps", "wall_time_s", "device", "diverged", "natural_period_s",
                                          "period_ratio_to_estimate", "log_decrement", "damping_ratio", "estimate")}))
 PY
-python3 benchmarks/flap_convergence.py --wc 4 --hdp "$hdps" --sizing sized,experiment --device cuda \
-  --out scratch/flap_wc4 --max-wall-s "$budget" 2>&1 | grep -v "^Module" | tee "$out/convergence.txt"
-tar czf "$out/flaps.tgz" --exclude='*.npz' -C scratch free_decay flap_wc4
+# WC4 (T = 1.8 s, 20.54 s run): snapshots at 18.64 s and 19.54 s, half a period apart.
+timeout "${STOP_AFTER_S:-0}" python3 benchmarks/flap_convergence.py --wc 4 --hdp "$hdps" --sizing "$sizings" --device cuda \
+  --out scratch/flap_wc4 --max-wall-s "$budget" --set "run.vtk_times_s=[18.64, 19.54]" 2>&1 | grep -v "^Module" | tee "$out/convergence.txt"
+python3 benchmarks/flap_convergence.py --wc 4 --out scratch/flap_wc4 --plot-only 2>&1 | grep -v "^Module" | tail -12 >> "$out/convergence.txt"
+for f in scratch/flap_wc4/sized_hdp15/vtk/particles_t*.vtk; do
+  [ -f "$f" ] && python3 benchmarks/plot_fields.py "$f" "$out/fields_$(basename "$f" .vtk).png"
+done
+tar czf "$out/flaps.tgz" --exclude='*.npz' --exclude='*.vtk' -C scratch free_decay flap_wc4

@@ -30,11 +30,20 @@ from solver import output  # noqa: E402
 METRICS = (("mean_power_total_w", "P_e (W/m)"), ("theta_amplitude_rad", "angle amplitude (rad)"))
 
 
+def linear_reference(s: dict) -> dict:
+    """The isolated-flap linear potential-flow values in a summary (solver.flaps.linear_response)."""
+    ref = s.get("linear_theory_isolated_flap")
+    if not ref:
+        return {}
+    return {"linear_mean_power_total_w": sum(r["mean_power_w"] for r in ref), "linear_theta_amplitude_rad": ref[0]["theta_amplitude_rad"]}
+
+
 def collect(out: Path) -> list[dict]:
     rows = []
     for s, base in finished_runs(out, "mean_power_total_w"):
         rows.append({**base, "mean_power_total_w": s["mean_power_total_w"], "theta_amplitude_rad": s["theta_amplitude_rad"][0],
-                     "capture_factor": s["capture_factor"], "power_window_s": s["power_window_s"], "estimated": False})
+                     "capture_factor": s["capture_factor"], "power_window_s": s["power_window_s"], "estimated": False,
+                     **linear_reference(s)})
     for sizing in sorted({r["sizing"] for r in rows}):
         own = [r for r in rows if r["sizing"] == sizing and not r["estimated"]]
         est = {key: richardson([r["dp_m"] for r in own], [r[key] for r in own]) for key, _ in METRICS}
@@ -64,6 +73,9 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
                             xytext=(4, 4), fontsize=7)
             for r in (r for r in rows if r["sizing"] == sizing and r["estimated"]):
                 ax.plot([own[-1]["wall_time_s"]], [r[key]], "o", mfc="none", color=colour, label=f"{sizing}: Richardson estimate")
+        lin = next((r.get(f"linear_{key}") for r in rows if r.get(f"linear_{key}") is not None), None)
+        if lin is not None:
+            ax.axhline(lin, color="k", ls=":", lw=1, label="linear potential flow (no viscous losses)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.3)
         ax.axvline(4 * 3600, color="grey", ls="--", lw=1)
@@ -103,7 +115,8 @@ def main(argv=None) -> int:
     output.write_text(out / "results.csv", buf.getvalue())
     plot(out, rows, f"WC{a.wc}, {a.shape}, nu = {a.damping:g}: convergence against cost ({rows[0]['device']})")
     for r in rows:
-        print({k: r.get(k) for k in ("sizing", "height_over_dp", "wall_time_s", "mean_power_total_w", "theta_amplitude_rad", "estimated")})
+        print({k: r.get(k) for k in ("sizing", "height_over_dp", "wall_time_s", "mean_power_total_w", "theta_amplitude_rad",
+                                     "linear_mean_power_total_w", "linear_theta_amplitude_rad", "estimated")})
     return 0
 
 

@@ -330,7 +330,19 @@ class Waves(CaseState):
                 flux_meas = float(wt.energy_flux(h_inc, T, sc.depth_m, self.cfg.sph.rho0_kg_m3, self.cfg.sph.gravity_m_s2))
                 out.update({"incident_height_measured_m": h_inc, "reflection_coefficient_flaps": r["reflection_coefficient"],
                             "capture_factor_measured_height": float(mean_power.sum() / flux_meas)})
+        out["linear_theory_isolated_flap"] = self._linear_theory(col["pto_damping"][-1])
         return out
+
+    def _linear_theory(self, dampings) -> list | None:
+        """Linear potential-flow reference (solver.flaps.linear_response) for each flap as if it were alone
+        in the target wave, at its damping at the end of the run; None for a submerged flap."""
+        from .flaps import linear_response
+
+        sc = self.scene
+        refs = [linear_response(self.cfg.flaps, sc.depth_m, sc.height_m, sc.period_s, float(nu)) for nu in dampings]
+        if any(r is None for r in refs):
+            return None
+        return [{k: r[k] for k in ("theta_amplitude_rad", "mean_power_w", "capture_factor", "source")} for r in refs]
 
     def _irregular_summary(self, t, eta, eta_v, t_arrive) -> dict:
         from .wave_analysis import spectral_height

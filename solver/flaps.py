@@ -210,3 +210,46 @@ def chatter_number(f: FlapsConfig, dp_m: float, coef_h: float, cfl: float, rho0:
     against its inertia, times the time step CFL h / c0. Large chi: a light flap may chatter undamped."""
     h = coef_h * math.sqrt(2.0) * dp_m
     return cfl * math.sqrt(rho0 * f.length_m**3 * h / (3 * properties(f).inertia_hinge_kg_m2))
+
+
+def surface_piercing(f: FlapsConfig, depth_m: float) -> bool:
+    """True where the flap reaches the surface or comes within 6 % of the depth of it (the thin-flap
+    radiation model's range)."""
+    return f.hinge_height_m + f.length_m >= 0.94 * depth_m
+
+
+def linear_response(f: FlapsConfig, depth_m: float, height_m: float, period_s: float, pto_damping: float) -> dict | None:
+    """Linear potential-flow response of one isolated flap to a regular wave: the reference beside SPH.
+
+    Equation of motion (per m of width) -omega^2 (I_h + A) + i omega (B + nu) + C acting on theta = X,
+    with A and B from :func:`radiation_coefficients`, C from :func:`hydrostatics`, and the excitation
+    moment from Haskind's relation for a thin flap radiating equally both ways,
+    |X| = 2 rho g c_g a a_r / omega (a = H/2, a_r = radiated amplitude per rad), which makes the
+    absorbed power P = nu omega^2 theta^2 / 2 at most half the incident flux (CF <= 0.5).
+    No viscosity, no nonlinearity: SPH should come out at or below it. None where the flap is
+    submerged (the radiation model needs the flap to reach the surface).
+    """
+    if not surface_piercing(f, depth_m):
+        return None
+    from .wave_theory import energy_flux, group_velocity
+
+    rho, g = 1000.0, 9.81
+    omega = 2 * math.pi / period_s
+    rad = radiation_coefficients(f.hinge_height_m, depth_m, omega)
+    added, b_rad = rad["added_inertia_kg_m2"], rad["radiation_damping_n_m_s"]
+    i_h = properties(f).inertia_hinge_kg_m2
+    c = hydrostatics(f, depth_m)["stiffness_n_m_rad"]
+    cg = float(group_velocity(period_s, depth_m))
+    excitation = 2 * rho * g * cg * (height_m / 2) * rad["wave_amplitude_per_rad_m"] / omega
+    reactance = c - omega**2 * (i_h + added)  # N m/rad: zero at resonance
+    theta = excitation / math.hypot(reactance, omega * (b_rad + pto_damping))
+    power = 0.5 * pto_damping * omega**2 * theta**2
+    flux = float(energy_flux(height_m, period_s, depth_m))
+    optimal = math.hypot(reactance / omega, b_rad)  # the nu that maximises P for this wave
+    theta_opt = excitation / math.hypot(reactance, omega * (b_rad + optimal))
+    return {"theta_amplitude_rad": theta, "mean_power_w": power, "capture_factor": power / flux,
+            "excitation_moment_n_m": excitation, "added_inertia_kg_m2": added, "radiation_damping_n_m_s": b_rad,
+            "stiffness_n_m_rad": c, "optimal_damping_n_m_s": optimal,
+            "capture_factor_at_optimal_damping": 0.5 * optimal * omega**2 * theta_opt**2 / flux,
+            "source": "linear potential flow, thin flap from the hinge to the surface (200 evanescent modes), "
+                      "Haskind excitation; no viscous or nonlinear losses"}

@@ -81,3 +81,29 @@ def test_tiny_flap_is_overdamped_by_radiation():
     # makes it overdamped: on the CPU it creeps back without crossing zero (docs/flaps.md).
     est = flaps.free_decay_estimate(load_config("configs/tiny/single_flap.yaml").flaps, 0.2)
     assert est["overdamped"] and est["damping_ratio"] > 1
+
+
+def test_linear_response_is_bounded_by_half_the_flux_and_reaches_it_at_resonance():
+    """Haskind excitation of a symmetric thin flap: CF <= 0.5 for every damping, CF = 0.5 exactly at
+    resonance with nu = B (the 2D bound for a body radiating both ways), and P = nu omega^2 theta^2 / 2."""
+    import dataclasses
+
+    cfg = load_config("configs/paper/wc4.yaml", ["flaps.count=1"])
+    f, d, H, T = cfg.flaps, cfg.tank.water_depth_m, cfg.waves.height_m, cfg.waves.period_s
+    for nu in (0.5, 5, 20, 40, 200):
+        r = flaps.linear_response(f, d, H, T, nu)
+        assert 0 < r["capture_factor"] <= 0.5
+        omega = 2 * math.pi / T
+        assert r["mean_power_w"] == pytest.approx(0.5 * nu * omega**2 * r["theta_amplitude_rad"] ** 2, rel=1e-12)
+    ref = flaps.linear_response(f, d, H, T, 20)
+    assert ref["capture_factor_at_optimal_damping"] >= ref["capture_factor"]
+    # Tune the flap's inertia to resonance at this period: the optimum is then nu = B and CF = 1/2.
+    i_res = ref["stiffness_n_m_rad"] / (2 * math.pi / T) ** 2 - ref["added_inertia_kg_m2"]
+    # (mass kept, so the stiffness C stays the same)
+    tuned = dataclasses.replace(f, inertia_hinge_kg_m2=i_res, inertia_centre_kg_m2=0.0, mass_kg=flaps.properties(f).mass_kg)
+    b = ref["radiation_damping_n_m_s"]
+    res = flaps.linear_response(tuned, d, H, T, b)
+    assert res["capture_factor"] == pytest.approx(0.5, rel=1e-9)
+    assert res["optimal_damping_n_m_s"] == pytest.approx(b, rel=1e-9)
+    # A submerged flap is outside the thin-flap model.
+    assert flaps.linear_response(f, 0.538, H, T, 20) is None

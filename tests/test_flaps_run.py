@@ -45,6 +45,8 @@ def test_absorbed_power_below_the_incident_flux(tiny_run):
     assert 0 < s["capture_factor"] < 0.5  # single flap: 2D bound for a body radiating both ways
     assert s["capture_factor_per_flap"] == [pytest.approx(s["capture_factor"])]
     assert s["mean_power_total_w"] == pytest.approx(sum(s["mean_power_w"]))
+    lin = s["linear_theory_isolated_flap"]  # the potential-flow reference beside it (surface-piercing flap)
+    assert len(lin) == 1 and 0 < lin[0]["capture_factor"] <= 0.5
 
 
 def test_dual_flaps_report_each_flap(tmp_path):

@@ -33,7 +33,18 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
     window = t >= t0 - 1e-9
     omega = 2 * math.pi / period_s
     amps = [abs(harmonic_fit(t[window], angle[window, f], period_s)[1][0]) for f in range(angle.shape[1])]
+    # Mean angle per whole period, first and last of the window: a flap pushed over by a mean head
+    # difference (water carried over its top and not returned, docs/flaps.md) drifts; its power is
+    # then not a steady-state value.
+    def period_mean(f, k):
+        w = (t >= t0 + k * period_s - 1e-9) & (t < t0 + (k + 1) * period_s - 1e-9)
+        return float(angle[w, f].mean())
+
+    first = [period_mean(f, 0) for f in range(angle.shape[1])]
+    last = [period_mean(f, n - 1) for f in range(angle.shape[1])]
     return {"power_window_s": [float(t0), float(t_end)], "power_periods": n,
+            "theta_mean_rad": [float(angle[window, f].mean()) for f in range(angle.shape[1])],
+            "theta_mean_drift_rad_per_period": [(b - a) / max(n - 1, 1) for a, b in zip(first, last)],
             "power_note": "mean over whole periods from the absorbed-energy counter (sum of nu Omega^2 dt)",
             "mean_power_w": [float(p) for p in mean_power], "mean_power_total_w": float(sum(mean_power)),
             "mean_power_eq15_w": [float(0.5 * omega**2 * damping[-1, f] * a**2) for f, a in enumerate(amps)],

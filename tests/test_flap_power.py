@@ -40,3 +40,15 @@ def test_window_respects_the_transient():
     assert s["power_periods"] == 2 and s["power_window_s"][0] >= 4.5
     none = power_summary(t, th, e, np.full_like(t, 10.0), T, steady_from_s=8.0)
     assert none["power_periods"] == 0 and none["power_window_s"] is None
+
+
+def test_mean_angle_and_its_drift():
+    # A sinusoid about a mean that falls linearly by 0.01 rad per period: the drift is that slope.
+    T, nu = 1.8, 20.0
+    t = np.arange(0, 20.0 + 1e-9, 0.009)
+    th, e = sinusoid(nu, 0.2, T, t)
+    steady = power_summary(t, th, e, np.full_like(t, nu), T, steady_from_s=5.0)
+    assert abs(steady["theta_mean_rad"][0]) < 1e-3 and abs(steady["theta_mean_drift_rad_per_period"][0]) < 1e-4
+    tilted = power_summary(t, th - 0.01 * t / T, e, np.full_like(t, nu), T, steady_from_s=5.0)
+    assert tilted["theta_mean_drift_rad_per_period"][0] == pytest.approx(-0.01, rel=1e-2)
+    assert tilted["theta_mean_rad"][0] == pytest.approx(-0.01 * np.mean(t[t >= tilted["power_window_s"][0] - 1e-9]) / T, rel=1e-2)

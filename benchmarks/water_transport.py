@@ -1,0 +1,77 @@
+"""Where the water went in a flap run: fluid particles per region at the start and at the end.
+
+    python benchmarks/water_transport.py RUN_DIR [--json OUT.json]
+
+RUN_DIR holds config.yaml and particles_final.npz (any waves run). Regions: paddle side of the first
+flap, between/behind the flaps up to the damping zone, the damping zone. Each change is also given as
+a mean level change over its region (particles x dp^2 / region length, m). Beside it, the flap's
+mean angle over each whole wave period (from timeseries.csv), which a head difference across the flap
+pushes over.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from solver import output  # noqa: E402
+from solver.config import load_config  # noqa: E402
+from solver.scene import build_tank  # noqa: E402
+from solver.wave_tank import resolve_wave_scene  # noqa: E402
+
+
+def regions(run: Path) -> dict:
+    cfg, scene = resolve_wave_scene(load_config(run / "config.yaml"))
+    start = build_tank(cfg, scene)
+    x0 = start.pos[start.kind == 0, 0]
+    with np.load(run / "particles_final.npz") as d:
+        x1 = d["pos"][d["kind"] == 0, 0]
+    edges = [0.0, *([scene.flaps_x_m[0]] if scene.flaps_x_m else []), scene.damping_start_x_m, scene.tank_length_m]
+    names = (["paddle side of the first flap", "behind the first flap, up to the damping zone"] if scene.flaps_x_m
+             else ["ahead of the damping zone"]) + ["damping zone"]
+    out = []
+    for name, a, b in zip(names, edges[:-1], edges[1:]):
+        n0, n1 = int(((x0 >= a) & (x0 < b)).sum()), int(((x1 >= a) & (x1 < b)).sum())
+        out.append({"region": name, "x_m": [a, b], "particles_start": n0, "particles_end": n1,
+                    "mean_level_change_m": (n1 - n0) * scene.dp_m**2 / (b - a)})
+    return {"regions": out, "period_s": scene.period_s}
+
+
+def period_mean_angles(run: Path, period_s: float) -> list[float]:
+    with open(run / "timeseries.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or "theta_0_rad" not in rows[0]:
+        return []
+    t = np.array([float(r["t_s"]) for r in rows])
+    th = np.array([float(r["theta_0_rad"]) for r in rows])
+    n = int(t[-1] // period_s)
+    return [float(th[(t >= k * period_s) & (t < (k + 1) * period_s)].mean()) for k in range(n)]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("run")
+    ap.add_argument("--json")
+    a = ap.parse_args(argv)
+    run = Path(a.run)
+    res = regions(run)
+    res["flap0_mean_angle_per_period_rad"] = period_mean_angles(run, res["period_s"])
+    for r in res["regions"]:
+        print(f"{r['region']:48s} x {r['x_m'][0]:6.2f}-{r['x_m'][1]:6.2f} m: {r['particles_start']:7d} -> "
+              f"{r['particles_end']:7d} particles, mean level {1000 * r['mean_level_change_m']:+6.1f} mm")
+    if res["flap0_mean_angle_per_period_rad"]:
+        print("flap 0 mean angle per period (rad):", " ".join(f"{v:+.3f}" for v in res["flap0_mean_angle_per_period_rad"]))
+    if a.json:
+        output.write_json(Path(a.json), res)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

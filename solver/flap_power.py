@@ -36,9 +36,9 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
     # Mean angle per whole period, first and last of the window: a flap pushed over by a mean head
     # difference (water carried over its top and not returned, docs/flaps.md) drifts; its power is
     # then not a steady-state value.
-    def period_mean(f, k):
-        w = (t >= t0 + k * period_s - 1e-9) & (t < t0 + (k + 1) * period_s - 1e-9)
-        return float(angle[w, f].mean())
+    def period_mean(f, k):  # interpolated, so that any sampling (even sparser than a period) works
+        ts = t0 + (k + (np.arange(64) + 0.5) / 64) * period_s
+        return float(np.interp(ts, t, angle[:, f]).mean())
 
     first = [period_mean(f, 0) for f in range(angle.shape[1])]
     last = [period_mean(f, n - 1) for f in range(angle.shape[1])]

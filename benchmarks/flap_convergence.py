@@ -69,7 +69,7 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
             ax.plot([r["wall_time_s"] for r in own], [r[key] for r in own], "o-", color=colour,
                     label=f"{sizing} tank ({own[0]['tank_length_m']:.1f} m)")
             for r in own:
-                ax.annotate(f"H/dp {r['height_over_dp']:.0f}", (r["wall_time_s"], r[key]), textcoords="offset points",
+                ax.annotate(f"H/dp {r['height_over_dp']:g}", (r["wall_time_s"], r[key]), textcoords="offset points",
                             xytext=(4, 4), fontsize=7)
             for r in (r for r in rows if r["sizing"] == sizing and r["estimated"]):
                 ax.plot([own[-1]["wall_time_s"]], [r[key]], "o", mfc="none", color=colour, label=f"{sizing}: Richardson estimate")

@@ -22,6 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from solver import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
+from solver.flap_power import period_means  # noqa: E402
 from solver.scene import build_tank  # noqa: E402
 from solver.wave_tank import resolve_wave_scene  # noqa: E402
 
@@ -50,8 +51,7 @@ def period_mean_angles(run: Path, period_s: float) -> list[float]:
         return []
     t = np.array([float(r["t_s"]) for r in rows])
     th = np.array([float(r["theta_0_rad"]) for r in rows])
-    n = int(t[-1] // period_s)
-    return [float(th[(t >= k * period_s) & (t < (k + 1) * period_s)].mean()) for k in range(n)]
+    return period_means(t, th, 0.0, period_s, int(t[-1] // period_s))
 
 
 def main(argv=None) -> int:

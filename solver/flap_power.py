@@ -16,6 +16,13 @@ import numpy as np
 from .wave_analysis import harmonic_fit
 
 
+def period_means(t_s, y, t_start_s: float, period_s: float, n_periods: int) -> list[float]:
+    """Mean of y over each of n whole periods from t_start_s, from the signal interpolated at 64 points
+    per period, so that any sampling (even sparser than a period) works."""
+    k = np.arange(n_periods)[:, None] + (np.arange(64)[None, :] + 0.5) / 64
+    return [float(v) for v in np.interp(t_start_s + k * period_s, t_s, y).mean(axis=1)]
+
+
 def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_from_s: float,
                   max_periods: int = 5) -> dict:
     """Per flap (columns of the 2D arrays): mean power (W/m), eq. (15) power, angle amplitude, window."""
@@ -36,12 +43,8 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
     # Mean angle per whole period, first and last of the window: a flap pushed over by a mean head
     # difference (water carried over its top and not returned, docs/flaps.md) drifts; its power is
     # then not a steady-state value.
-    def period_mean(f, k):  # interpolated, so that any sampling (even sparser than a period) works
-        ts = t0 + (k + (np.arange(64) + 0.5) / 64) * period_s
-        return float(np.interp(ts, t, angle[:, f]).mean())
-
-    first = [period_mean(f, 0) for f in range(angle.shape[1])]
-    last = [period_mean(f, n - 1) for f in range(angle.shape[1])]
+    means = [period_means(t, angle[:, f], t0, period_s, n) for f in range(angle.shape[1])]
+    first, last = [m[0] for m in means], [m[-1] for m in means]
     return {"power_window_s": [float(t0), float(t_end)], "power_periods": n,
             "theta_mean_rad": [float(angle[window, f].mean()) for f in range(angle.shape[1])],
             "theta_mean_drift_rad_per_period": [(b - a) / max(n - 1, 1) for a, b in zip(first, last)],

@@ -163,6 +163,12 @@ def radiation_coefficients(hinge_height_m: float, depth_m: float, omega: float, 
             "wavenumber_rad_m": k0}
 
 
+def surface_piercing(f: FlapsConfig, depth_m: float) -> bool:
+    """True where the flap reaches the surface or comes within 6 % of the depth of it (the thin-flap
+    radiation model's range)."""
+    return f.hinge_height_m + f.length_m >= 0.94 * depth_m
+
+
 def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
     """Natural period T = 2 pi sqrt((I_h + I_a) / C) of small free oscillations.
 
@@ -180,9 +186,7 @@ def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
     period = 2 * math.pi * math.sqrt((i_h + i_a) / c) if c > 0 else None  # None: no restoring moment
     out = {**hs, "added_inertia_kg_m2": i_a, "inertia_hinge_kg_m2": i_h, "natural_period_s": period,
            "source": "I_a = 9/8 pi rho (l_w/2)^4, flat plate about one end (Newman 1977); C from buoyancy and weight"}
-    top = f.hinge_height_m + f.length_m
-    if c > 0 and top >= 0.94 * depth_m:
-        # The flap reaches the surface or comes within 6 % of the depth of it: treat it as surface-piercing.
+    if c > 0 and surface_piercing(f, depth_m):
         omega = 2 * math.pi / period
         for _ in range(100):
             rad = radiation_coefficients(f.hinge_height_m, depth_m, omega)
@@ -210,12 +214,6 @@ def chatter_number(f: FlapsConfig, dp_m: float, coef_h: float, cfl: float, rho0:
     against its inertia, times the time step CFL h / c0. Large chi: a light flap may chatter undamped."""
     h = coef_h * math.sqrt(2.0) * dp_m
     return cfl * math.sqrt(rho0 * f.length_m**3 * h / (3 * properties(f).inertia_hinge_kg_m2))
-
-
-def surface_piercing(f: FlapsConfig, depth_m: float) -> bool:
-    """True where the flap reaches the surface or comes within 6 % of the depth of it (the thin-flap
-    radiation model's range)."""
-    return f.hinge_height_m + f.length_m >= 0.94 * depth_m
 
 
 def linear_response(f: FlapsConfig, depth_m: float, height_m: float, period_s: float, pto_damping: float) -> dict | None:

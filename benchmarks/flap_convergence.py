@@ -23,7 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from speed_accuracy import finished_runs, richardson, run_series  # noqa: E402
+from speed_accuracy import finished_runs, hdp_list, richardson, run_series, sizing_list  # noqa: E402
 
 from solver import output  # noqa: E402
 
@@ -91,8 +91,8 @@ def main(argv=None) -> int:
     ap.add_argument("--wc", type=int, default=4, choices=range(1, 7))
     ap.add_argument("--shape", default="rectangular")
     ap.add_argument("--damping", type=float, default=20.0, help="PTO damping, N m s/rad per m")
-    ap.add_argument("--hdp", default="10,15,20")
-    ap.add_argument("--sizing", default="sized,experiment")
+    ap.add_argument("--hdp", type=hdp_list, default="10,15,20", help="H/dp values, coarse to fine")
+    ap.add_argument("--sizing", type=sizing_list, default="sized,experiment")
     ap.add_argument("--device", default=None)
     ap.add_argument("--out", required=True)
     ap.add_argument("--max-wall-s", type=float, default=math.inf)
@@ -102,7 +102,7 @@ def main(argv=None) -> int:
     out = Path(a.out)
     extra = ["flaps.count=1", f"flaps.shape={a.shape}", f"pto.damping={a.damping}"] + a.set
     if not a.plot_only:
-        run_series(a.wc, [float(x) for x in a.hdp.split(",")], a.sizing.split(","), a.device, out, a.max_wall_s, extra)
+        run_series(a.wc, a.hdp, a.sizing, a.device, out, a.max_wall_s, extra)
     rows = collect(out)
     if not rows:
         print("no finished runs yet")

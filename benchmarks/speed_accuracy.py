@@ -154,11 +154,31 @@ def plot(out: Path, rows: list[dict], wc: int) -> None:
     output.write_png(out / "speed_accuracy.png", fig)
 
 
+def hdp_list(text: str) -> list[float]:
+    """argparse type of --hdp: comma-separated positive H/dp values."""
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers like 10,15,20, got {text!r}") from None
+    if any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"H/dp values must be positive, got {text!r}")
+    return values
+
+
+def sizing_list(text: str) -> list[str]:
+    """argparse type of --sizing: comma-separated tank sizings."""
+    values = text.split(",")
+    for v in values:
+        if v not in ("sized", "experiment", "fixed"):
+            raise argparse.ArgumentTypeError(f"unknown sizing {v!r} (sized, experiment or fixed)")
+    return values
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--wc", type=int, default=4, choices=range(1, 7))
-    ap.add_argument("--hdp", default="10,15,20", help="H/dp values, coarse to fine")
-    ap.add_argument("--sizing", default="sized,experiment")
+    ap.add_argument("--hdp", type=hdp_list, default="10,15,20", help="H/dp values, coarse to fine")
+    ap.add_argument("--sizing", type=sizing_list, default="sized,experiment")
     ap.add_argument("--device", default=None)
     ap.add_argument("--out", required=True)
     ap.add_argument("--max-wall-s", type=float, default=math.inf, help="start no new run after this many seconds")
@@ -166,13 +186,8 @@ def main(argv=None) -> int:
     ap.add_argument("--plot-only", action="store_true")
     a = ap.parse_args(argv)
     out = Path(a.out)
-    hdps = [float(x) for x in a.hdp.split(",")]
-    sizings = a.sizing.split(",")
-    for s in sizings:
-        if s not in ("sized", "experiment", "fixed"):
-            ap.error(f"--sizing: unknown sizing {s!r}")
     if not a.plot_only:
-        run_series(a.wc, hdps, sizings, a.device, out, a.max_wall_s, a.set)
+        run_series(a.wc, a.hdp, a.sizing, a.device, out, a.max_wall_s, a.set)
     rows = collect(out)
     if not rows:
         print("no finished runs yet")

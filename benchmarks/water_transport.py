@@ -60,6 +60,9 @@ def main(argv=None) -> int:
     ap.add_argument("--json")
     a = ap.parse_args(argv)
     run = Path(a.run)
+    missing = [f for f in ("config.yaml", "particles_final.npz", "timeseries.csv") if not (run / f).is_file()]
+    if missing:
+        ap.error(f"RUN {run} lacks {', '.join(missing)} (a finished waves run folder is needed)")
     res = regions(run)
     res["flap0_mean_angle_per_period_rad"] = period_mean_angles(run, res["period_s"])
     for r in res["regions"]:

@@ -136,7 +136,7 @@ def plot(out: Path, rows: list[dict], wc: int) -> None:
         ax.plot([r["wall_time_s"] for r in own], [abs(r["height_error"]) * 100 for r in own], "o-", color=colour,
                 label=f"{sizing} tank ({own[0]['tank_length_m']:.1f} m)")
         for r in own:
-            ax.annotate(f"H/dp {r['height_over_dp']:.0f}", (r["wall_time_s"], abs(r["height_error"]) * 100),
+            ax.annotate(f"H/dp {r['height_over_dp']:g}", (r["wall_time_s"], abs(r["height_error"]) * 100),
                         textcoords="offset points", xytext=(4, 4), fontsize=7)
         est = [r for r in rows if r["sizing"] == sizing and r["estimated"]]
         for r in est:

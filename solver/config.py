@@ -118,6 +118,7 @@ class FlapsConfig:
     inertia_centre_kg_m2: float | None = spec(None, "kg m^2/m", "moment of inertia about the centre of mass; null = Table 3 (with the hinge value it fixes the mass)", gt=0)
     mass_kg: float | None = spec(None, "kg/m", "flap mass; null = (I_hinge - I_centre) / (length/2)^2, centre of mass at half the length", gt=0)
     angle_limit_rad: float | None = spec(None, "rad", "end stops at +/- this angle (inelastic); null = none", gt=0, lt=1.5)
+    hinge_seal: bool = spec(True, "-", "the moving part owns the half-disc of the base round the hinge (rectangular flap), so turning opens no gap that traps fluid (docs/flaps.md); false = the layout of the runs recorded before it")
     initial_angle_rad: float = spec(0.0, "rad", "angle of every flap at t = 0, fluid at rest around it (free-decay release)", ge=-0.5, le=0.5)
     initial_omega_rad_s: float = spec(0.0, "rad/s", "rate of every flap at t = 0")
 

@@ -1,7 +1,14 @@
 """OWSC flaps of the paper's Table 3: cross-section shapes, mass properties, particle layout (numpy).
 
 Each flap is a fixed base (a column of width R from the bed to the hinge, wall particles) and a
-moving part above the hinge (boundary particles of one hinged body). Shapes, in the x-z plane,
+moving part above the hinge (boundary particles of one hinged body). With ``hinge_seal`` the moving
+part also owns the half-disc of the base below the hinge whose upper half lies inside the section
+(radius R/2 for the rectangle): the body then always covers the whole disc round the hinge, so
+turning it opens no wedge between its bottom face and the top of the base. Without the seal a
+rectangular flap turned by theta lifts one bottom corner R/2 sin(theta) above the base; fluid flows
+into that wedge and is squeezed when it closes (a density blow-up at the hinge once dp is fine enough
+for particles to fit in, seen at H/dp 28.5 for WC4). Pressure on the disc acts through the hinge, so
+the seal adds no torque. Shapes, in the x-z plane,
 in flap coordinates (x across the flap from its centreline, s = height above the hinge, 0..l):
 
 * rectangular: |x| <= R/2;
@@ -84,12 +91,24 @@ def half_width(f: FlapsConfig) -> float:
     return (f.ellipse_axis_m if f.shape == "elliptical" else f.thickness_m) / 2
 
 
+def hinge_seal_radius_m(f: FlapsConfig) -> float:
+    """Radius of the disc round the hinge that the moving part covers at every angle (0 = none).
+
+    The largest half-disc above the hinge inside the section: R/2 for the rectangle (when it is at
+    least that tall); the other shapes narrow to a point at the hinge and have none.
+    """
+    if not f.hinge_seal or f.shape != "rectangular":
+        return 0.0
+    return min(f.thickness_m / 2, f.length_m)
+
+
 def flap_particles(f: FlapsConfig, hinge_x_m: float, x_lattice0: float, dp: float, top_m: float
                    ) -> tuple[np.ndarray, np.ndarray]:
     """Lattice points (same lattice as the fluid: x0 + (i + 1/2) dp, (k + 1/2) dp) of one flap.
 
     Returns (base points, moving points). The base is the column |x - hinge_x| <= R/2 from the bed
-    to the hinge; the moving part is the section above it. ``top_m`` bounds the search in z.
+    to the hinge; the moving part is the section above it and, with the hinge seal, the half-disc of
+    the column below the hinge (``hinge_seal_radius_m``). ``top_m`` bounds the search in z.
     """
     w = max(half_width(f), f.thickness_m / 2) + dp
     i_lo = int(math.floor((hinge_x_m - w - x_lattice0) / dp))
@@ -101,6 +120,10 @@ def flap_particles(f: FlapsConfig, hinge_x_m: float, x_lattice0: float, dp: floa
     hb = f.hinge_height_m
     base = (np.abs(X - hinge_x_m) <= f.thickness_m / 2 * (1 + EDGE_TOLERANCE)) & (Z < hb)
     moving = inside_section(f.shape, f, X - hinge_x_m, Z - hb) & (Z >= hb)
+    r_seal = hinge_seal_radius_m(f)
+    if r_seal > 0:
+        seal = base & (np.hypot(X - hinge_x_m, Z - hb) <= r_seal * (1 + EDGE_TOLERANCE))
+        base, moving = base & ~seal, moving | seal
     return np.column_stack([X[base], Z[base]]), np.column_stack([X[moving], Z[moving]])
 
 

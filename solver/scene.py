@@ -156,6 +156,9 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
                     local = _to_body_frame(fluid, body.pivot_m, cfg.flaps.initial_angle_rad)
                     keep &= ~flaps.inside_section(cfg.flaps.shape, _grown(cfg.flaps, dp / 2), local[:, 0],
                                                   local[:, 1] + dp / 2) | (local[:, 1] < -dp / 2)
+                    r_seal = flaps.hinge_seal_radius_m(cfg.flaps)
+                    if r_seal > 0:  # the seal disc turns with the body: part of it now stands above the base
+                        keep &= np.hypot(local[:, 0], local[:, 1]) > r_seal + dp / 2
         parts[0], kinds[0], owners[0] = fluid[keep], kinds[0][keep], owners[0][keep]
     pos = np.concatenate(parts)
     kind = np.concatenate(kinds)

@@ -16,12 +16,45 @@ BASE = ["case=free_decay", "tank.length_m=1.6", "tank.height_m=0.4", "tank.water
 
 @pytest.mark.parametrize("shape", flaps.FLAP_SHAPES_ORDER)
 def test_section_particles_fill_the_area_symmetrically(shape):
-    f = FlapsConfig(count=1, shape=shape)
+    f = FlapsConfig(count=1, shape=shape, hinge_seal=False)
     dp = 0.0025
     base, moving = flaps.flap_particles(f, 5.0, 0.0, dp, 0.6)
     assert len(moving) * dp**2 == pytest.approx(flaps.section_area(shape, f), rel=0.04)
     assert np.mean(moving[:, 0]) == pytest.approx(5.0, abs=1e-9)  # symmetric about the hinge line
     assert moving[:, 1].min() >= f.hinge_height_m and base[:, 1].max() < f.hinge_height_m
+
+
+def _uncovered_near_hinge(seal: bool, theta: float, dp: float = 0.0025) -> int:
+    """Points of the disc round the hinge (radius R/2 - dp) more than dp from every flap or base particle
+    once the moving part is turned by theta: holes in which fluid could be caught."""
+    f = FlapsConfig(count=1, shape="rectangular", hinge_seal=seal)
+    hinge = np.array([5.0, f.hinge_height_m])
+    base, moving = flaps.flap_particles(f, hinge[0], 0.0, dp, 0.6)
+    c, s = math.cos(theta), math.sin(theta)
+    r = moving - hinge
+    turned = hinge + np.column_stack([r[:, 0] * c + r[:, 1] * s, -r[:, 0] * s + r[:, 1] * c])  # top towards +x
+    solid = np.concatenate([base, turned])
+    g = np.linspace(-f.thickness_m / 2, f.thickness_m / 2, 41)
+    X, Z = np.meshgrid(g, g)
+    probe = hinge + np.column_stack([X.ravel(), Z.ravel()])
+    probe = probe[np.hypot(*(probe - hinge).T) <= f.thickness_m / 2 - dp]
+    d = np.min(np.linalg.norm(probe[:, None, :] - solid[None, :, :], axis=2), axis=1)
+    return int((d > dp).sum())
+
+
+@pytest.mark.parametrize("theta", [-0.45, -0.2, 0.3])
+def test_hinge_seal_leaves_no_gap_round_the_hinge(theta):
+    assert _uncovered_near_hinge(seal=True, theta=theta) == 0
+    assert _uncovered_near_hinge(seal=False, theta=theta) >= 10  # the wedge above the base that traps fluid
+
+
+def test_hinge_seal_only_for_the_rectangle():
+    for shape in flaps.FLAP_SHAPES_ORDER:
+        f = FlapsConfig(count=1, shape=shape)
+        assert flaps.hinge_seal_radius_m(f) == (f.thickness_m / 2 if shape == "rectangular" else 0.0)
+        base, moving = flaps.flap_particles(f, 5.0, 0.0, 0.0025, 0.6)
+        plain = flaps.flap_particles(FlapsConfig(count=1, shape=shape, hinge_seal=False), 5.0, 0.0, 0.0025, 0.6)
+        assert len(base) + len(moving) == len(plain[0]) + len(plain[1])  # the seal moves points, adds none
 
 
 def test_table3_masses_give_one_material_density():
@@ -39,7 +72,7 @@ def test_turned_start_keeps_the_body_frame_and_clears_the_fluid():
     assert np.array_equal(lay.pos[hinged], upright.pos[upright.kind == KIND_HINGED])  # body frame unchanged
     pivot = np.array(lay.bodies[0].pivot_m)
     r0, r1 = lay.pos[hinged] - pivot, lay.start_pos[hinged] - pivot
-    turned = np.arctan2(r0[:, 1], r0[:, 0]) - np.arctan2(r1[:, 1], r1[:, 0])
+    turned = np.angle(np.exp(1j * (np.arctan2(r0[:, 1], r0[:, 0]) - np.arctan2(r1[:, 1], r1[:, 0]))))  # in (-pi, pi]
     far = np.linalg.norm(r0, axis=1) > 0.02
     assert np.allclose(turned[far], 0.2, atol=1e-9)  # top tipped towards +x by 0.2 rad
     fluid = lay.start_pos[lay.kind == KIND_FLUID]

@@ -2,7 +2,8 @@
 # One device call for the flap checks (issue 4): free decay at paper scale, then the start of the
 # convergence series (WC4, rectangular, nu = 20, single flap), resumable in scratch/ across warm calls.
 # Usage on the GPU machine: bash benchmarks/gpu_flaps.sh OUT [HDP_LIST] [MAX_WALL_S] [SIZINGS]
-# STOP_AFTER_S=N stops the convergence series after N seconds (the running case keeps its checkpoint).
+# STOP_AFTER_S=N stops the convergence series after N seconds (the running case keeps its checkpoint);
+# FREE_DECAY=0 skips the free decay (recorded in benchmarks/results/gpu_free_decay_d0448/).
 # Each convergence run writes VTK snapshots half a period apart near its end; the H/dp 15 sized run's
 # become velocity/vorticity figures (benchmarks/plot_fields.py).
 set -uo pipefail
@@ -10,14 +11,16 @@ out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}; sizings=${4:-siz
 export PYTHONUNBUFFERED=1
 mkdir -p "$out" scratch
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
-if [ -f scratch/free_decay/checkpoint.npz ] && [ ! -f scratch/free_decay/summary.json ]; then
+if [ "${FREE_DECAY:-1}" = "0" ]; then
+  echo "free decay skipped (FREE_DECAY=0)" | tee "$out/free_decay.txt"
+elif [ -f scratch/free_decay/checkpoint.npz ] && [ ! -f scratch/free_decay/summary.json ]; then
   python3 -m solver.cli run --resume scratch/free_decay --device cuda > "$out/free_decay.log" 2>&1
 elif [ ! -f scratch/free_decay/summary.json ]; then
   rm -rf scratch/free_decay
   python3 -m solver.cli run configs/validation/free_decay.yaml --device cuda --no-progress --out scratch/free_decay \
     --set run.checkpoint_every_s=60 > "$out/free_decay.log" 2>&1
 fi
-python3 - scratch/free_decay/summary.json <<'PY' | tee "$out/free_decay.txt"
+[ "${FREE_DECAY:-1}" = "0" ] || python3 - scratch/free_decay/summary.json <<'PY' | tee "$out/free_decay.txt"
 import json, sys
 s = json.load(open(sys.argv[1]))
 print(json.dumps({k: s.get(k) for k in ("particles", "steps", "wall_time_s", "device", "diverged", "natural_period_s",
@@ -30,4 +33,4 @@ python3 benchmarks/flap_convergence.py --wc 4 --out scratch/flap_wc4 --plot-only
 for f in scratch/flap_wc4/sized_hdp15/vtk/particles_t*.vtk; do
   [ -f "$f" ] && python3 benchmarks/plot_fields.py "$f" "$out/fields_$(basename "$f" .vtk).png"
 done
-tar czf "$out/flaps.tgz" --exclude='*.npz' --exclude='*.vtk' -C scratch free_decay flap_wc4
+tar czf "$out/flaps.tgz" --exclude="*.npz" --exclude="*.vtk" -C scratch $(cd scratch && ls -d free_decay flap_wc4 2>/dev/null)

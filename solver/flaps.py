@@ -8,7 +8,7 @@ turning it opens no wedge between its bottom face and the top of the base. Witho
 rectangular flap turned by theta lifts one bottom corner R/2 sin(theta) above the base; fluid flows
 into that wedge and is squeezed when it closes (a density blow-up at the hinge once dp is fine enough
 for particles to fit in, seen at H/dp 28.5 for WC4). Pressure on the disc acts through the hinge, so
-the seal adds no torque. Shapes, in the x-z plane,
+the hinge torque leaves the seal's particles out (kernels/bodies.py). Shapes, in the x-z plane,
 in flap coordinates (x across the flap from its centreline, s = height above the hinge, 0..l):
 
 * rectangular: |x| <= R/2;

@@ -113,7 +113,7 @@ def hinged_bodies(model: Model, state: State, control: Control, ws: Workspace, a
         return
     ws.torque.zero_()
     wp.launch(kb.hinge_torque, model.n, inputs=[a.kind, a.pid, model.body_of, a.pos, ws.accel, a.mass,
-                                                 model.body_pivot, ws.torque], device=model.device)
+                                                 model.ref_pos, model.body_pivot, ws.torque], device=model.device)
     wp.launch(kb.hinge_update, model.n_bodies,
               inputs=[model.params, state.clock, stage, control.motion_kind, model.body_inertia, model.body_mass,
                       model.body_cg, model.body_angle_limit, control.pto_damping, ws.torque, state.body_angle,

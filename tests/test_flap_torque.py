@@ -6,7 +6,8 @@ buoyancy of the section then turns it back with tau = -rho g A s_b sin(theta0) =
 (A, s_b from solver.flaps.hydrostatics). Measured when written, at dp = 0.02 m: -0.656 N m/m
 (+14 %, std 0.03 over 0.4-1 s), exactly antisymmetric in theta0; at dp = 0.01 m (not in the
 suite, 4x the cost) -0.451 N m/m (-22 %, std 0.29: the start's pressure waves ring longer at
-finer dp). Tolerance: 25 %, sign, antisymmetry 1 %.
+finer dp). With the hinge seal (default since) at dp = 0.02 m: -0.682 N m/m (+18 %); counting the
+seal's particles in the torque gave +30 % and fails this test. Tolerance: 25 %, sign, antisymmetry 1 %.
 """
 
 import csv

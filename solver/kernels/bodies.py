@@ -18,13 +18,21 @@ STAGE_PREDICT, STAGE_CORRECT, STAGE_EULER = 0, 1, 2
 @wp.kernel
 def hinge_torque(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
                  pos: wp.array(dtype=wp.vec2d), accel: wp.array(dtype=wp.vec2), mass: wp.array(dtype=float),
-                 body_pivot: wp.array(dtype=wp.vec2d), torque: wp.array(dtype=float)):
-    """torque[b] += (r x m a) about the hinge, in the angle's sense (r_z F_x - r_x F_z), N m per m."""
+                 ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d), torque: wp.array(dtype=float)):
+    """torque[b] += (r x m a) about the hinge, in the angle's sense (r_z F_x - r_x F_z), N m per m.
+
+    Particles below the hinge in the body frame are the hinge seal (solver.flaps): a disc round the
+    hinge inside the base, on which pressure acts through the hinge. The kernel's forces on them are
+    not radial (they come from fluid beside the base, within the kernel's reach), so they are left out.
+    """
     i = wp.tid()
     if kind[i] != HINGED:
         return
-    b = body_of[pid[i]]
+    q = pid[i]
+    b = body_of[q]
     piv = body_pivot[b]
+    if ref_pos[q][1] < piv[1]:
+        return
     x = pos[i]
     rx = float(x[0] - piv[0])
     rz = float(x[1] - piv[1])

@@ -1,8 +1,9 @@
 """Where the water went in a flap run: fluid particles per region at the start and at the end.
 
-    python benchmarks/water_transport.py RUN_DIR [--json OUT.json]
+    python benchmarks/water_transport.py RUN_DIR [--json OUT.json] [--snapshot checkpoint.npz]
 
-RUN_DIR holds config.yaml and particles_final.npz (any waves run). Regions: paddle side of the first
+RUN_DIR holds config.yaml and particles_final.npz (any waves run); ``--snapshot`` reads another file
+of the run instead, e.g. the checkpoint of a run still going (its time is reported). Regions: paddle side of the first
 flap, between/behind the flaps up to the damping zone, the damping zone. Each change is also given as
 a mean level change over its region (particles x dp^2 / region length, m). Beside it, the flap's
 mean angle over each whole wave period (from timeseries.csv), which a head difference across the flap
@@ -23,16 +24,27 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from solver import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
 from solver.flap_power import period_means  # noqa: E402
+from solver.kernels.integrate import T as CLOCK_T  # noqa: E402
 from solver.scene import build_tank  # noqa: E402
 from solver.wave_tank import resolve_wave_scene  # noqa: E402
 
 
-def regions(run: Path) -> dict:
+def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None]:
+    """Fluid x (m) of tank 0 from particles_final.npz or a checkpoint, and the checkpoint's time (s)."""
+    with np.load(path) as d:
+        if "pos" in d:
+            return d["pos"][d["kind"] == 0, 0], None
+        # A checkpoint holds the State arrays in cell order; particle ids below n_per_tank are tank 0.
+        pos, kind, pid = d["sim.particles.pos"], d["sim.particles.kind"], d["sim.particles.pid"]
+        own = (pid < n_per_tank) & (kind == 0)
+        return pos[own, 0], float(d["sim.state.clock"][CLOCK_T])
+
+
+def regions(run: Path, snapshot: str = "particles_final.npz") -> dict:
     cfg, scene = resolve_wave_scene(load_config(run / "config.yaml"))
     start = build_tank(cfg, scene)
     x0 = start.pos[start.kind == 0, 0]
-    with np.load(run / "particles_final.npz") as d:
-        x1 = d["pos"][d["kind"] == 0, 0]
+    x1, t_snap = final_fluid_x(run / snapshot, len(start.pos))
     edges = [0.0, *([scene.flaps_x_m[0]] if scene.flaps_x_m else []), scene.damping_start_x_m, scene.tank_length_m]
     names = (["paddle side of the first flap", "behind the first flap, up to the damping zone"] if scene.flaps_x_m
              else ["ahead of the damping zone"]) + ["damping zone"]
@@ -41,7 +53,7 @@ def regions(run: Path) -> dict:
         n0, n1 = int(((x0 >= a) & (x0 < b)).sum()), int(((x1 >= a) & (x1 < b)).sum())
         out.append({"region": name, "x_m": [a, b], "particles_start": n0, "particles_end": n1,
                     "mean_level_change_m": (n1 - n0) * scene.dp_m**2 / (b - a)})
-    return {"regions": out, "period_s": scene.period_s}
+    return {"regions": out, "period_s": scene.period_s, "snapshot": snapshot, "snapshot_time_s": t_snap}
 
 
 def period_mean_angles(run: Path, period_s: float) -> list[float]:
@@ -58,12 +70,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run")
     ap.add_argument("--json")
+    ap.add_argument("--snapshot", default="particles_final.npz", help="particle file of the run to compare with the start")
     a = ap.parse_args(argv)
     run = Path(a.run)
-    missing = [f for f in ("config.yaml", "particles_final.npz", "timeseries.csv") if not (run / f).is_file()]
+    missing = [f for f in ("config.yaml", a.snapshot, "timeseries.csv") if not (run / f).is_file()]
     if missing:
-        ap.error(f"RUN {run} lacks {', '.join(missing)} (a finished waves run folder is needed)")
-    res = regions(run)
+        ap.error(f"RUN {run} lacks {', '.join(missing)} (a waves run folder is needed)")
+    res = regions(run, a.snapshot)
+    if res["snapshot_time_s"] is not None:
+        print(f"snapshot {a.snapshot} at t = {res['snapshot_time_s']:.2f} s")
     res["flap0_mean_angle_per_period_rad"] = period_mean_angles(run, res["period_s"])
     for r in res["regions"]:
         print(f"{r['region']:48s} x {r['x_m'][0]:6.2f}-{r['x_m'][1]:6.2f} m: {r['particles_start']:7d} -> "

@@ -418,6 +418,8 @@ class FreeDecay(CaseState):
         below = np.nonzero(np.abs(theta) <= abs(theta[0]) / math.e)[0] if theta[0] != 0 else []
         if len(below):  # how fast an overdamped flap creeps back
             out["time_to_one_over_e_s"] = float(t[below[0]])
+            if est.get("creep_time_constant_s"):
+                out["creep_ratio_to_estimate"] = out["time_to_one_over_e_s"] / est["creep_time_constant_s"]
         if "natural_period_s" in out and est["natural_period_s"] is not None:
             out["period_ratio_to_estimate"] = out["natural_period_s"] / est["natural_period_s"]
         if "natural_period_s" not in out:

@@ -226,7 +226,36 @@ def free_decay_estimate(f: FlapsConfig, depth_m: float) -> dict:
                     "source": "thin flap from the hinge to the surface, linear potential flow with 200 evanescent "
                               "modes, radiating both ways (added inertia and damping at the natural frequency); "
                               "C from buoyancy and weight"})
+        if zeta >= 1:
+            m0, b0 = i_h + rad["added_inertia_kg_m2"], rad["radiation_damping_n_m_s"]
+            out.update(creep_estimate(f, depth_m, c, i_h, (b0 - math.sqrt(b0 * b0 - 4 * m0 * c)) / (2 * m0)))
     return out
+
+
+def creep_estimate(f: FlapsConfig, depth_m: float, stiffness: float, inertia_hinge: float,
+                   sigma_start: float) -> dict:
+    """Decay rate of an overdamped flap's creep back to upright (a heuristic, not an exact solution).
+
+    The slow root sigma of (I_h + A) s^2 - B s + C = 0 (s = sigma, theta ~ e^{-sigma t}) with A and B
+    of ``radiation_coefficients`` taken at the creep's own rate, omega = sigma, iterated to a fixed
+    point. The exact problem needs the radiation coefficients at a complex frequency; at the undamped
+    frequency instead (the other fields) the creep comes out faster still. ``sigma_start`` (1/s):
+    the first guess, e.g. that slow root.
+    """
+    sigma = sigma_start
+    for _ in range(50):  # A and B change slowly at these rates: a few direct iterations converge
+        rad = radiation_coefficients(f.hinge_height_m, depth_m, sigma)
+        m, b = inertia_hinge + rad["added_inertia_kg_m2"], rad["radiation_damping_n_m_s"]
+        disc = b * b - 4 * m * stiffness
+        if disc <= 0:
+            return {}  # not overdamped at its own rate: no creep
+        new = (b - math.sqrt(disc)) / (2 * m)
+        done = abs(new - sigma) < 1e-9 * sigma
+        sigma = new
+        if done:
+            break
+    return {"creep_time_constant_s": 1.0 / sigma, "creep_added_inertia_kg_m2": rad["added_inertia_kg_m2"],
+            "creep_radiation_damping_n_m_s": b}
 
 
 CHATTER_LIMIT = 0.5  # measured: 0.58 chattered (nu = 0), 0.41 did not (docs/flaps.md)

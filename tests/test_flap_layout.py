@@ -116,6 +116,21 @@ def test_tiny_flap_is_overdamped_by_radiation():
     assert est["overdamped"] and est["damping_ratio"] > 1
 
 
+def test_creep_time_constant_solves_its_own_equation():
+    f = FlapsConfig(count=1, shape="rectangular")
+    est = flaps.free_decay_estimate(f, 0.448)
+    sigma = 1.0 / est["creep_time_constant_s"]
+    rad = flaps.radiation_coefficients(f.hinge_height_m, 0.448, sigma)
+    m = est["inertia_hinge_kg_m2"] + rad["added_inertia_kg_m2"]
+    residual = m * sigma**2 - rad["radiation_damping_n_m_s"] * sigma + est["stiffness_n_m_rad"]
+    assert abs(residual) < 1e-6 * est["stiffness_n_m_rad"]
+    # Slower than the slow root with the coefficients at the undamped frequency (0.45 s here).
+    m0, b0, c = est["inertia_hinge_kg_m2"] + est["added_inertia_kg_m2"], est["radiation_damping_n_m_s"], est["stiffness_n_m_rad"]
+    slow0 = (b0 - math.sqrt(b0 * b0 - 4 * m0 * c)) / (2 * m0)
+    assert est["creep_time_constant_s"] > 1.0 / slow0
+    assert 0.5 < est["creep_time_constant_s"] < 0.6  # 0.56 s; the dp 0.005 m SPH run: 0.77 s
+
+
 def test_linear_response_is_bounded_by_half_the_flux_and_reaches_it_at_resonance():
     """Haskind excitation of a symmetric thin flap: CF <= 0.5 for every damping, CF = 0.5 exactly at
     resonance with nu = B (the 2D bound for a body radiating both ways), and P = nu omega^2 theta^2 / 2."""

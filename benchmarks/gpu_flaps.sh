@@ -24,7 +24,8 @@ fi
 import json, sys
 s = json.load(open(sys.argv[1]))
 print(json.dumps({k: s.get(k) for k in ("particles", "steps", "wall_time_s", "device", "diverged", "natural_period_s",
-                                         "period_ratio_to_estimate", "log_decrement", "damping_ratio", "estimate")}))
+                                         "period_ratio_to_estimate", "log_decrement", "damping_ratio", "time_to_one_over_e_s",
+                                         "creep_ratio_to_estimate", "estimate")}))
 PY
 # WC4 (T = 1.8 s, 20.54 s run): snapshots at 18.64 s and 19.54 s, half a period apart.
 timeout "${STOP_AFTER_S:-0}" python3 benchmarks/flap_convergence.py --wc 4 --hdp "$hdps" --sizing "$sizings" --device cuda \

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 
@@ -21,6 +20,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from solver import flaps  # noqa: E402
 from solver.config import load_config  # noqa: E402
 from solver.errors import SimulationDiverged  # noqa: E402
 from solver.scene import KIND_FLUID  # noqa: E402
@@ -33,18 +33,15 @@ def scene(dp: float, angle: float, duration: float, seal: bool, length_m: float)
         f"run.duration_s={duration}", f"flaps.hinge_seal={'true' if seal else 'false'}"])
 
 
-def wedge_and_density(sim: Simulator, cfg) -> tuple[int, float]:
+def wedge_and_density(sim: Simulator, cfg, theta: float) -> tuple[int, float]:
     """Fluid particles between the flap's bottom face and the base top, and max rho/rho0 - 1 near the hinge."""
     f = cfg.flaps
-    xh, zh = sim.model.body_pivot.numpy()[sim.model.flap_bodies[0]]
-    theta = float(sim.flap_state()["angle_rad"][0, 0])
+    pivot = sim.model.body_pivot.numpy()[sim.model.flap_bodies[0]]
     p = sim.particles()
     fluid = p["kind"] == KIND_FLUID
-    x, z = p["pos"][fluid, 0] - xh, p["pos"][fluid, 1] - zh
-    # Body frame: across the flap (u) and along it from the hinge (s); the flap is turned by theta
-    # (positive tips the top towards +x).
-    u = x * math.cos(theta) - z * math.sin(theta)
-    s = x * math.sin(theta) + z * math.cos(theta)
+    x, z = p["pos"][fluid, 0] - pivot[0], p["pos"][fluid, 1] - pivot[1]
+    body = flaps.to_body_frame(p["pos"][fluid], pivot, theta)  # across the flap (u), along it from the hinge (s)
+    u, s = body[:, 0], body[:, 1]
     half = f.thickness_m / 2
     in_wedge = (z > 0) & (s < 0) & (np.abs(u) <= half) & (np.abs(x) <= half)
     near = np.hypot(x, z) <= f.thickness_m
@@ -64,8 +61,9 @@ def run(dp, angle, duration, seal, every, length_m, device):
         except SimulationDiverged as exc:
             diverged = str(exc)
             break
-        n, excess = wedge_and_density(sim, cfg)
-        rows.append({"t_s": round(t, 6), "theta_rad": float(sim.flap_state()["angle_rad"][0, 0]),
+        theta = float(sim.flap_state()["angle_rad"][0, 0])
+        n, excess = wedge_and_density(sim, cfg, theta)
+        rows.append({"t_s": round(t, 6), "theta_rad": theta,
                      "fluid_in_wedge": n, "max_density_excess_near_hinge": excess})
         print(f"seal={seal} t={t:.3f} theta={rows[-1]['theta_rad']:+.4f} wedge={n:4d} "
               f"max_excess={excess * 100:.2f} %", flush=True)

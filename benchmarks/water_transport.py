@@ -25,19 +25,21 @@ from solver import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
 from solver.flap_power import period_means  # noqa: E402
 from solver.kernels.integrate import T as CLOCK_T  # noqa: E402
+from solver.runner import CHECKPOINT, read_checkpoint  # noqa: E402
 from solver.scene import build_tank  # noqa: E402
 from solver.wave_tank import resolve_wave_scene  # noqa: E402
 
 
 def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None]:
     """Fluid x (m) of tank 0 from particles_final.npz or a checkpoint, and the checkpoint's time (s)."""
-    with np.load(path) as d:
-        if "pos" in d:
-            return d["pos"][d["kind"] == 0, 0], None
-        # A checkpoint holds the State arrays in cell order; particle ids below n_per_tank are tank 0.
-        pos, kind, pid = d["sim.particles.pos"], d["sim.particles.kind"], d["sim.particles.pid"]
+    if path.name == CHECKPOINT:
+        snap, _ = read_checkpoint(path.parent)
+        # The State arrays are in cell order; particle ids below n_per_tank are tank 0.
+        pos, kind, pid = snap["particles.pos"], snap["particles.kind"], snap["particles.pid"]
         own = (pid < n_per_tank) & (kind == 0)
-        return pos[own, 0], float(d["sim.state.clock"][CLOCK_T])
+        return pos[own, 0], float(snap["state.clock"][CLOCK_T])
+    with np.load(path) as d:
+        return d["pos"][d["kind"] == 0, 0], None
 
 
 def regions(run: Path, snapshot: str = "particles_final.npz") -> dict:

@@ -26,6 +26,7 @@ the table; each value can be overridden in ``flaps``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -91,6 +92,31 @@ def half_width(f: FlapsConfig) -> float:
     return (f.ellipse_axis_m if f.shape == "elliptical" else f.thickness_m) / 2
 
 
+def to_body_frame(x: np.ndarray, pivot, angle: float) -> np.ndarray:
+    """Body-frame offsets (across, above the pivot) of world points, for a body turned by angle."""
+    rx, rz = x[:, 0] - pivot[0], x[:, 1] - pivot[1]
+    ca, sa = math.cos(angle), math.sin(angle)
+    return np.column_stack([rx * ca - rz * sa, rx * sa + rz * ca])
+
+
+def from_body_frame(r: np.ndarray, pivot, angle: float) -> np.ndarray:
+    """World positions of body-frame offsets r from the pivot, turned by angle (top towards +x)."""
+    ca, sa = math.cos(angle), math.sin(angle)
+    return np.column_stack([pivot[0] + r[:, 0] * ca + r[:, 1] * sa, pivot[1] - r[:, 0] * sa + r[:, 1] * ca])
+
+
+def inside_moving_part(f: FlapsConfig, x: np.ndarray, s: np.ndarray, margin_m: float = 0.0) -> np.ndarray:
+    """Mask of body-frame points (x across, s above the hinge, m) inside the moving part grown by a
+    margin on every side: the section above the hinge and, with the hinge seal, the disc round it."""
+    grown = dataclasses.replace(f, thickness_m=f.thickness_m + 2 * margin_m, length_m=f.length_m + 2 * margin_m,
+                                ellipse_axis_m=f.ellipse_axis_m + 2 * margin_m)
+    inside = inside_section(f.shape, grown, x, s + margin_m) & (s >= -margin_m)
+    r_seal = hinge_seal_radius_m(f)
+    if r_seal > 0:
+        inside |= np.hypot(x, s) <= (r_seal + margin_m) * (1 + EDGE_TOLERANCE)
+    return inside
+
+
 def hinge_seal_radius_m(f: FlapsConfig) -> float:
     """Radius of the disc round the hinge that the moving part covers at every angle (0 = none).
 
@@ -118,12 +144,8 @@ def flap_particles(f: FlapsConfig, hinge_x_m: float, x_lattice0: float, dp: floa
     X, Z = np.meshgrid(xs, zs, indexing="ij")
     X, Z = X.ravel(), Z.ravel()
     hb = f.hinge_height_m
-    base = (np.abs(X - hinge_x_m) <= f.thickness_m / 2 * (1 + EDGE_TOLERANCE)) & (Z < hb)
-    moving = inside_section(f.shape, f, X - hinge_x_m, Z - hb) & (Z >= hb)
-    r_seal = hinge_seal_radius_m(f)
-    if r_seal > 0:
-        seal = base & (np.hypot(X - hinge_x_m, Z - hb) <= r_seal * (1 + EDGE_TOLERANCE))
-        base, moving = base & ~seal, moving | seal
+    moving = inside_moving_part(f, X - hinge_x_m, Z - hb)
+    base = (np.abs(X - hinge_x_m) <= f.thickness_m / 2 * (1 + EDGE_TOLERANCE)) & (Z < hb) & ~moving
     return np.column_stack([X[base], Z[base]]), np.column_stack([X[moving], Z[moving]])
 
 

@@ -32,7 +32,8 @@ def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
     output.write_npz(out_dir / CHECKPOINT, **arrays)
 
 
-def _read_checkpoint(out_dir: Path):
+def read_checkpoint(out_dir: Path):
+    """(State snapshot keyed as Simulator.save_state, run metadata) of a run folder's checkpoint."""
     with np.load(out_dir / CHECKPOINT) as f:
         meta = json.loads(bytes(f["meta_json"]).decode())
         snap = {k[4:]: f[k] for k in f.files if k.startswith("sim.")}
@@ -60,7 +61,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
     if resume:
         if not (out_dir / CHECKPOINT).is_file():
             raise FileNotFoundError(f"{out_dir} holds no {CHECKPOINT} to resume from")
-        snap, meta = _read_checkpoint(out_dir)
+        snap, meta = read_checkpoint(out_dir)
         sim.load_state(snap)
         sim.wall_time_s = meta["wall_time_s"]
         case.load_state_dict(meta["case"])

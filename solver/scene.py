@@ -153,12 +153,8 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
             # Turned start: clear the fluid from the swept section too (half a spacing around it).
             for body in bodies:
                 if body.motion_kind == MOTION_HINGED:
-                    local = _to_body_frame(fluid, body.pivot_m, cfg.flaps.initial_angle_rad)
-                    keep &= ~flaps.inside_section(cfg.flaps.shape, _grown(cfg.flaps, dp / 2), local[:, 0],
-                                                  local[:, 1] + dp / 2) | (local[:, 1] < -dp / 2)
-                    r_seal = flaps.hinge_seal_radius_m(cfg.flaps)
-                    if r_seal > 0:  # the seal disc turns with the body: part of it now stands above the base
-                        keep &= np.hypot(local[:, 0], local[:, 1]) > r_seal + dp / 2
+                    local = flaps.to_body_frame(fluid, body.pivot_m, cfg.flaps.initial_angle_rad)
+                    keep &= ~flaps.inside_moving_part(cfg.flaps, local[:, 0], local[:, 1], dp / 2)
         parts[0], kinds[0], owners[0] = fluid[keep], kinds[0][keep], owners[0][keep]
     pos = np.concatenate(parts)
     kind = np.concatenate(kinds)
@@ -169,7 +165,7 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
         for b, body in enumerate(bodies):
             if body.motion_kind == MOTION_HINGED:
                 sel = body_of == b
-                start_pos[sel] = _from_body_frame(pos[sel] - np.array(body.pivot_m), body.pivot_m, cfg.flaps.initial_angle_rad)
+                start_pos[sel] = flaps.from_body_frame(pos[sel] - np.array(body.pivot_m), body.pivot_m, cfg.flaps.initial_angle_rad)
 
     # Hydrostatic start: fluid by its depth; boundary particles under the water column likewise,
     # the rest (dry walls) at rest density so that they do not push on an arriving front.
@@ -188,24 +184,3 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
         damping=((x0 + wave_scene.damping_start_x_m, wave_scene.damping_length_m) if wave_scene is not None else (0.0, 0.0)),
         water_depth_m=depth, water_length_m=n_water_x * dp, start_pos=start_pos,
     )
-
-
-def _from_body_frame(r: np.ndarray, pivot, angle: float) -> np.ndarray:
-    """World positions of body-frame offsets r from the pivot, turned by angle (top towards +x)."""
-    ca, sa = math.cos(angle), math.sin(angle)
-    return np.column_stack([pivot[0] + r[:, 0] * ca + r[:, 1] * sa, pivot[1] - r[:, 0] * sa + r[:, 1] * ca])
-
-
-def _to_body_frame(x: np.ndarray, pivot, angle: float) -> np.ndarray:
-    """Body-frame offsets (across, above the pivot) of world points, for a body turned by angle."""
-    rx, rz = x[:, 0] - pivot[0], x[:, 1] - pivot[1]
-    ca, sa = math.cos(angle), math.sin(angle)
-    return np.column_stack([rx * ca - rz * sa, rx * sa + rz * ca])
-
-
-def _grown(f, margin: float):
-    """The flap section grown by a margin on every side (for clearing fluid around a turned flap)."""
-    import dataclasses
-
-    return dataclasses.replace(f, thickness_m=f.thickness_m + 2 * margin, ellipse_axis_m=f.ellipse_axis_m + 2 * margin,
-                               length_m=f.length_m + 2 * margin)

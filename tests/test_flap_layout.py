@@ -30,9 +30,7 @@ def _uncovered_near_hinge(seal: bool, theta: float, dp: float = 0.0025) -> int:
     f = FlapsConfig(count=1, shape="rectangular", hinge_seal=seal)
     hinge = np.array([5.0, f.hinge_height_m])
     base, moving = flaps.flap_particles(f, hinge[0], 0.0, dp, 0.6)
-    c, s = math.cos(theta), math.sin(theta)
-    r = moving - hinge
-    turned = hinge + np.column_stack([r[:, 0] * c + r[:, 1] * s, -r[:, 0] * s + r[:, 1] * c])  # top towards +x
+    turned = flaps.from_body_frame(moving - hinge, hinge, theta)  # top towards +x
     solid = np.concatenate([base, turned])
     g = np.linspace(-f.thickness_m / 2, f.thickness_m / 2, 41)
     X, Z = np.meshgrid(g, g)

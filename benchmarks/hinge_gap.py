@@ -15,14 +15,15 @@ import argparse
 import json
 import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from solver import flaps  # noqa: E402
+from solver import flaps, output  # noqa: E402
 from solver.config import load_config  # noqa: E402
-from solver.errors import SimulationDiverged  # noqa: E402
+from solver.errors import ConfigError, SimulationDiverged  # noqa: E402
 from solver.scene import KIND_FLUID  # noqa: E402
 from solver.simulator import Simulator  # noqa: E402
 
@@ -84,17 +85,17 @@ def main(argv=None):
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args(argv)
     seals = {"both": [False, True], "on": [True], "off": [False]}[a.seal]
-    out = [run(a.dp, a.angle, a.duration, s, a.every_s, a.length, a.device) for s in seals]
+    try:
+        out = [run(a.dp, a.angle, a.duration, s, a.every_s, a.length, a.device) for s in seals]
+    except ConfigError as exc:  # a bad --dp, --angle, ... names the config field it set
+        ap.error(str(exc))
     for r in out:
         peak = max((row["max_density_excess_near_hinge"] for row in r["series"]), default=float("nan"))
         most = max((row["fluid_in_wedge"] for row in r["series"]), default=0)
         print(json.dumps({"hinge_seal": r["hinge_seal"], "particles": r["particles"], "wall_time_s": round(r["wall_time_s"], 1),
                           "diverged": r["diverged"], "most_fluid_in_wedge": most, "peak_density_excess": peak}))
     if a.json:
-        tmp = a.json + ".tmp"
-        with open(tmp, "w") as fh:
-            json.dump(out, fh, indent=1)
-        os.replace(tmp, a.json)
+        output.write_json(Path(a.json), out)
 
 
 if __name__ == "__main__":

@@ -23,6 +23,25 @@ def period_means(t_s, y, t_start_s: float, period_s: float, n_periods: int) -> l
     return [float(v) for v in np.interp(t_start_s + k * period_s, t_s, y).mean(axis=1)]
 
 
+def power_history(t_s, energy_j, period_s: float, steady_from_s: float, block_periods: int = 5) -> list[dict]:
+    """Mean power per flap over consecutive blocks of ``block_periods`` whole periods, counted back from
+    the last sample, none starting before ``steady_from_s``; oldest block first.
+
+    One window says nothing about whether the flap has settled: at d = 0.448 m the power of the last
+    5 periods changes by tens of percent between 20 s and 60 s (docs/flaps.md), and the history shows it.
+    """
+    t = np.asarray(t_s, float)
+    energy = np.atleast_2d(np.asarray(energy_j, float).T).T
+    span = block_periods * period_s
+    blocks, end = [], t[-1]
+    while end - span >= steady_from_s - 1e-9:
+        e0, e1 = (np.array([np.interp(x, t, energy[:, f]) for f in range(energy.shape[1])]) for x in (end - span, end))
+        blocks.append({"window_s": [float(end - span), float(end)], "mean_power_w": [float(v) for v in (e1 - e0) / span],
+                       "mean_power_total_w": float((e1 - e0).sum() / span)})
+        end -= span
+    return blocks[::-1]
+
+
 def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_from_s: float,
                   max_periods: int = 5) -> dict:
     """Per flap (columns of the 2D arrays): mean power (W/m), eq. (15) power, angle amplitude, window."""
@@ -51,4 +70,5 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
             "power_note": "mean over whole periods from the absorbed-energy counter (sum of nu Omega^2 dt)",
             "mean_power_w": [float(p) for p in mean_power], "mean_power_total_w": float(sum(mean_power)),
             "mean_power_eq15_w": [float(0.5 * omega**2 * damping[-1, f] * a**2) for f, a in enumerate(amps)],
-            "theta_amplitude_rad": [float(a) for a in amps]}
+            "theta_amplitude_rad": [float(a) for a in amps],
+            "power_history": power_history(t, energy, period_s, steady_from_s, max_periods)}

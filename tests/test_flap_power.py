@@ -52,3 +52,23 @@ def test_mean_angle_and_its_drift():
     tilted = power_summary(t, th - 0.01 * t / T, e, np.full_like(t, nu), T, steady_from_s=5.0)
     assert tilted["theta_mean_drift_rad_per_period"][0] == pytest.approx(-0.01, rel=1e-2)
     assert tilted["theta_mean_rad"][0] == pytest.approx(-0.01 * np.mean(t[t >= tilted["power_window_s"][0] - 1e-9]) / T, rel=1e-2)
+
+
+def test_power_history_shows_a_changing_power():
+    # The amplitude halves at t = 11 s: the history's blocks give the power before and after, the last
+    # block equals the summary's window, and no block starts before the transient.
+    T, nu = 2.0, 10.0
+    t = np.arange(0, 21.0 + 1e-9, 0.01)
+    th_a, e_a = sinusoid(nu, 0.2, T, t)
+    th_b, e_b = sinusoid(nu, 0.1, T, t)
+    late = t >= 11.0
+    e = np.where(late, e_a[np.searchsorted(t, 11.0)] + e_b - e_b[np.searchsorted(t, 11.0)], e_a)
+    th = np.where(late, th_b, th_a)
+    s = power_summary(t, th, e, np.full_like(t, nu), T, steady_from_s=1.0)
+    hist = s["power_history"]
+    w2 = (2 * math.pi / T) ** 2
+    assert [b["window_s"] for b in hist] == [pytest.approx([1.0, 11.0]), pytest.approx([11.0, 21.0])]
+    assert hist[0]["mean_power_total_w"] == pytest.approx(0.5 * nu * 0.2**2 * w2, rel=2e-3)
+    assert hist[1]["mean_power_total_w"] == pytest.approx(0.5 * nu * 0.1**2 * w2, rel=2e-3)
+    assert hist[-1]["mean_power_w"] == pytest.approx(s["mean_power_w"], rel=1e-9)
+    assert power_summary(t, th, e, np.full_like(t, nu), T, steady_from_s=1.5)["power_history"][0]["window_s"][0] >= 1.5

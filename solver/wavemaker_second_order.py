@@ -26,6 +26,7 @@ paddle displacement at the still-water level X0(t) = Re(xi1 e^{i w t} + xi2 e^{2
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -54,9 +55,18 @@ def evanescent_wavenumbers(omega: float, depth_m: float, n: int, g: float = G) -
     return out
 
 
+@functools.lru_cache(maxsize=16)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    # leggauss solves an n x n eigenproblem (0.35 s at n = 1608); the radiation fixed points call it
+    # dozens of times with the same n.
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
+
+
 def depth_quadrature(s_lo: float, s_hi: float, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights over s = z + d in [s_lo, s_hi] (m)."""
-    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = _gauss_legendre(n)
     return s_lo + 0.5 * (s_hi - s_lo) * (x + 1), 0.5 * (s_hi - s_lo) * w
 
 

@@ -2,7 +2,8 @@
 # One device call for the flap checks (issue 4): free decay at paper scale, then the start of the
 # convergence series (WC4, rectangular, nu = 20, single flap), resumable in scratch/ across warm calls.
 # Usage on the GPU machine: bash benchmarks/gpu_flaps.sh OUT [HDP_LIST] [MAX_WALL_S] [SIZINGS]
-# STOP_AFTER_S=N stops the convergence series after N seconds (the running case keeps its checkpoint);
+# STOP_AFTER_S=N stops the convergence series after N seconds (SIGTERM: the running case checkpoints at its
+# current sample, so the next call resumes without repeating anything);
 # FREE_DECAY=0 skips the free decay (recorded in benchmarks/results/gpu_free_decay_d0448/).
 # Each convergence run writes VTK snapshots half a period apart near its end; the H/dp 15 sized run's
 # become velocity/vorticity figures (benchmarks/plot_fields.py).

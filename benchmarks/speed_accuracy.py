@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from solver import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
-from solver.errors import SimulationDiverged  # noqa: E402
+from solver.errors import RunStopped, SimulationDiverged  # noqa: E402
 from solver.runner import CHECKPOINT, run_case  # noqa: E402
 
 
@@ -51,6 +51,9 @@ def run_series(wc: int, hdps: list[float], sizings: list[str], device: str | Non
                 run_case(cfg, folder, device=device, resume=resume)
             except SimulationDiverged as exc:
                 print(f"{folder.name}: {exc}")
+            except RunStopped as exc:
+                print(f"{folder.name}: {exc}; rerun the series to continue")
+                return
 
 
 def richardson(dps: list[float], values: list[float]) -> tuple[float, float] | None:

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from .config import load_config, reference_table
-from .errors import ConfigError, SimulationDiverged
+from .errors import ConfigError, RunStopped, SimulationDiverged
 
 
 def resolve_device(name: str | None) -> str:
@@ -74,9 +74,19 @@ def cmd_run(args) -> int:
     except SimulationDiverged as exc:
         print(f"owsc run: {exc}\nsummary written to {out / 'summary.json'}", file=sys.stderr)
         return 1
+    except RunStopped as exc:
+        print(f"owsc run: {exc}", file=sys.stderr)
+        return _stopped_exit_code(exc)
     keys = ("particles", "steps", "sim_time_s", "wall_time_s", "particle_steps_per_s", "device")
     print(json.dumps({k: summary[k] for k in keys}, indent=2))
     return 0
+
+
+def _stopped_exit_code(exc: RunStopped) -> int:
+    """128 + the signal number, as a shell reports a process ended by that signal."""
+    import signal
+
+    return 128 + signal.Signals[exc.signal_name].value
 
 
 def cmd_grid(args) -> int:
@@ -110,6 +120,10 @@ def cmd_grid(args) -> int:
         except SimulationDiverged as exc:
             diverged += 1
             print(f"  diverged: {exc}", file=sys.stderr)
+        except RunStopped as exc:
+            print(f"  {exc}; rerun the grid to continue", file=sys.stderr)
+            print(json.dumps({"runs": len(runs), "finished": done, "diverged": diverged, "stopped": r.name, "out": str(root)}))
+            return _stopped_exit_code(exc)
     print(json.dumps({"runs": len(runs), "finished": done, "diverged": diverged, "out": str(root)}))
     return 0
 

@@ -37,3 +37,15 @@ class SimulationDiverged(RuntimeError):
         return {"reason": self.reason, "time_s": self.time_s, "step": self.step, "particle": self.particle,
                 "position_m": list(self.position_m) if self.position_m else None, "value": self.value,
                 "tank": self.tank, "message": str(self)}
+
+
+class RunStopped(RuntimeError):
+    """A run was asked to stop (SIGTERM or SIGINT) and left a checkpoint at ``time_s``; resuming
+    continues it with nothing lost or repeated."""
+
+    def __init__(self, out_dir, time_s: float, signal_name: str):
+        self.out_dir = out_dir
+        self.time_s = time_s
+        self.signal_name = signal_name
+        super().__init__(f"run stopped by {signal_name} at t={time_s:.6g} s; checkpoint written to {out_dir} "
+                         f"(resume: owsc run --resume {out_dir})")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import signal
+import threading
 import time
 from pathlib import Path
 
@@ -11,7 +13,7 @@ import yaml
 
 from .cases import CASES
 from .config import Config
-from .errors import SimulationDiverged
+from .errors import RunStopped, SimulationDiverged
 from . import output
 
 
@@ -30,6 +32,33 @@ def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
     arrays = {f"sim.{k}": v for k, v in sim.save_state().items()}
     arrays["meta_json"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
     output.write_npz(out_dir / CHECKPOINT, **arrays)
+
+
+class _StopSignals:
+    """While a run is going, SIGTERM and SIGINT only ask it to stop: the runner finishes the sample it is
+    on, writes a checkpoint and raises RunStopped, so a run killed by a time limit (``timeout``, a
+    batch scheduler) loses nothing. A second signal stops at once (KeyboardInterrupt)."""
+
+    SIGNALS = (signal.SIGTERM, signal.SIGINT)
+
+    def __init__(self):
+        self.received: str | None = None
+        self._previous = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():  # handlers can only be set there
+            self._previous = {s: signal.signal(s, self._handle) for s in self.SIGNALS}
+        return self
+
+    def _handle(self, signum, frame):
+        if self.received is not None:
+            raise KeyboardInterrupt
+        self.received = signal.Signals(signum).name
+
+    def __exit__(self, *exc):
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+        return False
 
 
 def read_checkpoint(out_dir: Path):
@@ -97,26 +126,30 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
     if not resume:
         maybe_vtk(0.0)
     chosen = sorted(t for t in (cfg.run.vtk_times_s or []) if 0 < t <= cfg.run.duration_s)
-    try:
-        for index in range(start, len(times)):
-            t_prev = times[index - 1] if index > 0 else 0.0
-            for t_vtk in (t for t in chosen if t_prev < t <= times[index]):
-                from .vtk import write_particles_vtk
+    with _StopSignals() as stop:
+        try:
+            for index in range(start, len(times)):
+                t_prev = times[index - 1] if index > 0 else 0.0
+                for t_vtk in (t for t in chosen if t_prev < t <= times[index]):
+                    from .vtk import write_particles_vtk
 
-                sim.advance_to(t_vtk, on_block=on_block)  # lands exactly on t_vtk; no time-series row
-                write_particles_vtk(out_dir / "vtk" / f"particles_t{t_vtk:.4f}.vtk", sim.particles(), t_vtk)
-            sim.advance_to(times[index], on_block=on_block)
-            rows.append(case.sample(times[index], sim))
-            output.write_csv(out_dir / "timeseries.csv", rows)
-            maybe_vtk(times[index])
-            if cfg.run.checkpoint_every_s > 0 and time.perf_counter() - last_checkpoint >= cfg.run.checkpoint_every_s:
-                _write_checkpoint(out_dir, sim, case, rows, index + 1)
-                last_checkpoint = time.perf_counter()
-    except SimulationDiverged as exc:
-        diverged = exc
-    finally:
-        if bar is not None:
-            bar.close()
+                    sim.advance_to(t_vtk, on_block=on_block)  # lands exactly on t_vtk; no time-series row
+                    write_particles_vtk(out_dir / "vtk" / f"particles_t{t_vtk:.4f}.vtk", sim.particles(), t_vtk)
+                sim.advance_to(times[index], on_block=on_block)
+                rows.append(case.sample(times[index], sim))
+                output.write_csv(out_dir / "timeseries.csv", rows)
+                maybe_vtk(times[index])
+                if cfg.run.checkpoint_every_s > 0 and time.perf_counter() - last_checkpoint >= cfg.run.checkpoint_every_s:
+                    _write_checkpoint(out_dir, sim, case, rows, index + 1)
+                    last_checkpoint = time.perf_counter()
+                if stop.received is not None and index + 1 < len(times):
+                    _write_checkpoint(out_dir, sim, case, rows, index + 1)
+                    raise RunStopped(out_dir, times[index], stop.received)
+        except SimulationDiverged as exc:
+            diverged = exc
+        finally:
+            if bar is not None:
+                bar.close()
 
     m = sim.model
     steps = sim.steps

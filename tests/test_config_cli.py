@@ -121,3 +121,53 @@ def test_killed_run_resumes_to_the_same_result(tmp_path):
     assert resumed["front_positions"] == whole["front_positions"]
     again = _owsc("run", "--resume", str(part), "--device", "cpu")
     assert again.returncode == 2 and "finished" in again.stderr
+
+
+def test_sigterm_stops_at_a_checkpoint_and_resume_loses_nothing(tmp_path, monkeypatch):
+    """SIGTERM (a time limit's kill) mid-run: the runner checkpoints after the current sample and
+    raises RunStopped; resuming ends exactly where an uninterrupted run does; `owsc run` exits 143."""
+    import os
+    import signal
+
+    from solver.errors import RunStopped
+    from solver.runner import CHECKPOINT, run_case
+    from solver.simulator import Simulator
+
+    args = ["sph.dp=0.02", "run.duration_s=0.06", "run.output_interval_s=0.01", "run.progress=false"]
+    whole = run_case(load_config("configs/validation/dam_break.yaml", args), tmp_path / "whole", device="cpu")
+
+    calls = {"n": 0}
+    advance = Simulator.advance_to
+
+    def advance_then_signal(self, t, **kw):
+        advance(self, t, **kw)
+        calls["n"] += 1
+        if calls["n"] == 2:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    monkeypatch.setattr(Simulator, "advance_to", advance_then_signal)
+    handler_before = signal.getsignal(signal.SIGTERM)
+    part = tmp_path / "part"
+    with pytest.raises(RunStopped, match="SIGTERM at t=0.02 s"):
+        run_case(load_config("configs/validation/dam_break.yaml", args), part, device="cpu")
+    assert (part / CHECKPOINT).is_file() and not (part / "summary.json").exists()
+    assert signal.getsignal(signal.SIGTERM) is handler_before  # the run's handler is gone
+    monkeypatch.setattr(Simulator, "advance_to", advance)
+    resumed = run_case(load_config("configs/validation/dam_break.yaml", args), part, device="cpu", resume=True)
+    assert resumed["steps"] == whole["steps"]
+    assert resumed["front_positions"] == whole["front_positions"]
+
+    # The CLI: a long run killed with SIGTERM leaves a checkpoint and reports 128 + 15.
+    import time
+
+    out = tmp_path / "cli"
+    proc = subprocess.Popen([sys.executable, "-m", "solver.cli", "run", "configs/validation/dam_break.yaml", "--device", "cpu",
+                             "--no-progress", "--out", str(out), "--set", "sph.dp=0.02", "--set", "run.duration_s=5",
+                             "--set", "run.output_interval_s=0.01"], stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (out / "timeseries.csv").is_file() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err
+    assert "checkpoint written" in err and (out / CHECKPOINT).is_file() and not (out / "summary.json").exists()

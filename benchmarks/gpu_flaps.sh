@@ -5,12 +5,18 @@
 # STOP_AFTER_S=N stops the convergence series after N seconds (SIGTERM: the running case checkpoints at its
 # current sample, so the next call resumes without repeating anything);
 # FREE_DECAY=0 skips the free decay (recorded in benchmarks/results/gpu_free_decay_d0448/).
+# Across machines: every call leaves the unfinished runs of the series (config, time series,
+# checkpoint) in OUT/resume.tar.part-* (15 MiB pieces, what a device call brings back); a later
+# machine continues them with RESUME_FROM=DIR, DIR holding those pieces (carried with the call).
 # Each convergence run writes VTK snapshots half a period apart near its end; the H/dp 15 sized run's
 # become velocity/vorticity figures (benchmarks/plot_fields.py).
 set -uo pipefail
 out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}; sizings=${4:-sized,experiment}
 export PYTHONUNBUFFERED=1
 mkdir -p "$out" scratch
+if [ -n "${RESUME_FROM:-}" ]; then
+  cat "$RESUME_FROM"/resume.tar.part-* | tar xf - -C scratch && echo "resumed from $RESUME_FROM: $(cd scratch && ls -d flap_wc4/*/)"
+fi
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
 if [ "${FREE_DECAY:-1}" = "0" ]; then
   echo "free decay skipped (FREE_DECAY=0)" | tee "$out/free_decay.txt"
@@ -36,3 +42,8 @@ for f in scratch/flap_wc4/sized_hdp15/vtk/particles_t*.vtk; do
   [ -f "$f" ] && python3 benchmarks/plot_fields.py "$f" "$out/fields_$(basename "$f" .vtk).png"
 done
 tar czf "$out/flaps.tgz" --exclude="*.npz" --exclude="*.vtk" -C scratch $(cd scratch && ls -d free_decay flap_wc4 2>/dev/null)
+unfinished=$(cd scratch && for d in flap_wc4/*/; do [ -f "$d/checkpoint.npz" ] && echo "$d"; done)
+if [ -n "$unfinished" ]; then
+  (cd scratch && tar cf - --exclude=vtk $unfinished) | split -b 15m - "$out/resume.tar.part-"
+  echo "unfinished (packed in $out/resume.tar.part-*): $unfinished"
+fi

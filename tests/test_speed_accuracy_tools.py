@@ -34,3 +34,22 @@ def test_collect_marks_extrapolated_rows(tmp_path):
     assert len(rows) == 4 and len(est) == 1 and est[0]["wave_height_m"] > 0.14
     sa.write_table(tmp_path, rows)
     assert (tmp_path / "results.csv").read_text().count("\n") == 5
+
+
+def test_series_stops_at_a_stopped_run_and_skips_finished_ones(tmp_path, monkeypatch, capsys):
+    # A series under a time limit: finished runs are skipped, the run that got SIGTERM ends the series
+    # (its checkpoint stays), and nothing after it starts.
+    from solver.errors import RunStopped
+
+    (tmp_path / "sized_hdp10").mkdir()
+    (tmp_path / "sized_hdp10" / "summary.json").write_text("{}")
+    started = []
+
+    def fake_run_case(cfg, folder, device=None, resume=False):
+        started.append(folder.name)
+        raise RunStopped(folder, 12.3, "SIGTERM")
+
+    monkeypatch.setattr(sa, "run_case", fake_run_case)
+    sa.run_series(4, [10, 15, 20], ["sized"], "cpu", tmp_path, float("inf"), [])
+    assert started == ["sized_hdp15"]
+    assert "rerun the series to continue" in capsys.readouterr().out

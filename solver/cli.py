@@ -105,6 +105,7 @@ def cmd_grid(args) -> int:
     device = resolve_device(args.device)
     root = Path(args.out)
     done = diverged = 0
+    stopped: RunStopped | None = None
     for i, r in enumerate(runs):
         folder = root / r.name
         if (folder / "summary.json").is_file():
@@ -122,10 +123,13 @@ def cmd_grid(args) -> int:
             print(f"  diverged: {exc}", file=sys.stderr)
         except RunStopped as exc:
             print(f"  {exc}; rerun the grid to continue", file=sys.stderr)
-            print(json.dumps({"runs": len(runs), "finished": done, "diverged": diverged, "stopped": r.name, "out": str(root)}))
-            return _stopped_exit_code(exc)
-    print(json.dumps({"runs": len(runs), "finished": done, "diverged": diverged, "out": str(root)}))
-    return 0
+            stopped = exc
+            break
+    report = {"runs": len(runs), "finished": done, "diverged": diverged, "out": str(root)}
+    if stopped is not None:
+        report["stopped"] = folder.name
+    print(json.dumps(report))
+    return _stopped_exit_code(stopped) if stopped is not None else 0
 
 
 def cmd_bench(args) -> int:

@@ -23,6 +23,13 @@ def period_means(t_s, y, t_start_s: float, period_s: float, n_periods: int) -> l
     return [float(v) for v in np.interp(t_start_s + k * period_s, t_s, y).mean(axis=1)]
 
 
+def window_mean_power(t_s: np.ndarray, energy_j: np.ndarray, t0_s: float, t1_s: float) -> np.ndarray:
+    """Mean power per flap (columns of energy_j) over [t0_s, t1_s]: the counter's rise over the span,
+    interpolated at both ends."""
+    rise = [np.interp(t1_s, t_s, energy_j[:, f]) - np.interp(t0_s, t_s, energy_j[:, f]) for f in range(energy_j.shape[1])]
+    return np.array(rise) / (t1_s - t0_s)
+
+
 def power_history(t_s, energy_j, period_s: float, steady_from_s: float, block_periods: int = 5) -> list[dict]:
     """Mean power per flap over consecutive blocks of ``block_periods`` whole periods, counted back from
     the last sample, none starting before ``steady_from_s``; oldest block first.
@@ -35,9 +42,9 @@ def power_history(t_s, energy_j, period_s: float, steady_from_s: float, block_pe
     span = block_periods * period_s
     blocks, end = [], t[-1]
     while end - span >= steady_from_s - 1e-9:
-        e0, e1 = (np.array([np.interp(x, t, energy[:, f]) for f in range(energy.shape[1])]) for x in (end - span, end))
-        blocks.append({"window_s": [float(end - span), float(end)], "mean_power_w": [float(v) for v in (e1 - e0) / span],
-                       "mean_power_total_w": float((e1 - e0).sum() / span)})
+        p = window_mean_power(t, energy, end - span, end)
+        blocks.append({"window_s": [float(end - span), float(end)], "mean_power_w": [float(v) for v in p],
+                       "mean_power_total_w": float(p.sum())})
         end -= span
     return blocks[::-1]
 
@@ -54,8 +61,7 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
         return {"power_window_s": None, "power_periods": 0,
                 "power_note": "run too short: no whole period after the transient"}
     t0 = t_end - n * period_s
-    span = n * period_s
-    mean_power = [(energy[-1, f] - np.interp(t0, t, energy[:, f])) / span for f in range(energy.shape[1])]
+    mean_power = window_mean_power(t, energy, t0, t_end)
     window = t >= t0 - 1e-9
     omega = 2 * math.pi / period_s
     amps = [abs(harmonic_fit(t[window], angle[window, f], period_s)[1][0]) for f in range(angle.shape[1])]

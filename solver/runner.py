@@ -139,11 +139,12 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
                 rows.append(case.sample(times[index], sim))
                 output.write_csv(out_dir / "timeseries.csv", rows)
                 maybe_vtk(times[index])
-                if cfg.run.checkpoint_every_s > 0 and time.perf_counter() - last_checkpoint >= cfg.run.checkpoint_every_s:
+                stopping = stop.received is not None and index + 1 < len(times)
+                due = cfg.run.checkpoint_every_s > 0 and time.perf_counter() - last_checkpoint >= cfg.run.checkpoint_every_s
+                if stopping or due:
                     _write_checkpoint(out_dir, sim, case, rows, index + 1)
                     last_checkpoint = time.perf_counter()
-                if stop.received is not None and index + 1 < len(times):
-                    _write_checkpoint(out_dir, sim, case, rows, index + 1)
+                if stopping:
                     raise RunStopped(out_dir, times[index], stop.received)
         except SimulationDiverged as exc:
             diverged = exc

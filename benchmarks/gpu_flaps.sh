@@ -8,6 +8,8 @@
 # Across machines: every call leaves the unfinished runs of the series (config, time series,
 # checkpoint) in OUT/resume.tar.part-* (15 MiB pieces, what a device call brings back); a later
 # machine continues them with RESUME_FROM=DIR, DIR holding those pieces (carried with the call).
+# A machine taken back mid-call returns nothing, so keep calls short (STOP_AFTER_S=240) and keep the
+# latest pieces: each call then risks only its own minutes.
 # Each convergence run writes VTK snapshots half a period apart near its end; the H/dp 15 sized run's
 # become velocity/vorticity figures (benchmarks/plot_fields.py).
 set -uo pipefail

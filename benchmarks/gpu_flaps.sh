@@ -17,7 +17,12 @@ out=${1:?output folder}; hdps=${2:-10,15,20}; budget=${3:-300}; sizings=${4:-siz
 export PYTHONUNBUFFERED=1
 mkdir -p "$out" scratch
 if [ -n "${RESUME_FROM:-}" ]; then
-  cat "$RESUME_FROM"/resume.tar.part-* | tar xf - -C scratch && echo "resumed from $RESUME_FROM: $(cd scratch && ls -d flap_wc4/*/)"
+  # A missing or broken piece must stop the call: the series would otherwise restart from t = 0.
+  compgen -G "$RESUME_FROM/resume.tar.part-*" > /dev/null \
+    || { echo "RESUME_FROM=$RESUME_FROM: no resume.tar.part-* there" >&2; exit 2; }
+  cat "$RESUME_FROM"/resume.tar.part-* | tar xf - -C scratch \
+    || { echo "RESUME_FROM=$RESUME_FROM: the pieces do not unpack (one missing or cut?)" >&2; exit 2; }
+  echo "resumed from $RESUME_FROM: $(cd scratch && ls -d flap_wc4/*/)"
 fi
 nvidia-smi --query-gpu=name --format=csv,noheader | tee "$out/gpu.txt"
 if [ "${FREE_DECAY:-1}" = "0" ]; then

@@ -49,6 +49,32 @@ def power_history(t_s, energy_j, period_s: float, steady_from_s: float, block_pe
     return blocks[::-1]
 
 
+def period_table(t_s, angle_rad, energy_j, period_s: float, end_s: float) -> list[dict]:
+    """Per whole wave period, oldest first: mean power per flap (W/m, the counter's rise over the
+    period), first-harmonic angle amplitude (fitted beside a straight line, so that a drifting mean
+    does not leak into it) and mean angle per flap (rad).
+
+    The periods are aligned to end at ``end_s`` (a run's duration, where its power window ends), start
+    at or after t = 0 and end at or before the last sample, so a run still going is read on the same
+    periods as a finished one. For comparing resolutions period by period where one window mean hides
+    a trend (the window is not a steady state at d = 0.448 m, docs/flaps.md).
+    """
+    t = np.asarray(t_s, float)
+    angle, energy = (np.atleast_2d(np.asarray(a, float).T).T for a in (angle_rad, energy_j))
+    first = end_s - math.floor(end_s / period_s + 1e-9) * period_s
+    rows, start = [], first
+    while start + period_s <= t[-1] + 1e-9:
+        end = start + period_s
+        inside = (t >= start - 1e-9) & (t < end - 1e-9)  # half-open: the end sample repeats the start's phase
+        fits = [harmonic_fit(t[inside], angle[inside, f], period_s, trend=True) for f in range(angle.shape[1])]
+        rows.append({"window_s": [float(start), float(end)],
+                     "mean_power_w": [float(p) for p in window_mean_power(t, energy, start, end)],
+                     "theta_amplitude_rad": [float(abs(a[0])) for _, a in fits],
+                     "theta_mean_rad": [float(m) for m, _ in fits]})
+        start = end
+    return rows
+
+
 def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_from_s: float,
                   max_periods: int = 5) -> dict:
     """Per flap (columns of the 2D arrays): mean power (W/m), eq. (15) power, angle amplitude, window."""
@@ -65,6 +91,8 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
     window = t >= t0 - 1e-9
     omega = 2 * math.pi / period_s
     amps = [abs(harmonic_fit(t[window], angle[window, f], period_s)[1][0]) for f in range(angle.shape[1])]
+    amps_detrended = [abs(harmonic_fit(t[window], angle[window, f], period_s, trend=True)[1][0])
+                      for f in range(angle.shape[1])]
     # Mean angle per whole period, first and last of the window: a flap pushed over by a mean head
     # difference (water carried over its top and not returned, docs/flaps.md) drifts; its power is
     # then not a steady-state value.
@@ -77,4 +105,6 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
             "mean_power_w": [float(p) for p in mean_power], "mean_power_total_w": float(sum(mean_power)),
             "mean_power_eq15_w": [float(0.5 * omega**2 * damping[-1, f] * a**2) for f, a in enumerate(amps)],
             "theta_amplitude_rad": [float(a) for a in amps],
+            # The same fit with a straight line beside it: free of the lean's drift (harmonic_fit).
+            "theta_amplitude_detrended_rad": [float(a) for a in amps_detrended],
             "power_history": power_history(t, energy, period_s, steady_from_s, max_periods)}

@@ -12,17 +12,23 @@ import math
 import numpy as np
 
 
-def harmonic_fit(t_s, eta_m, period_s: float, n_harmonics: int = 3) -> tuple[float, np.ndarray]:
-    """Least-squares fit at the known frequency: returns (mean level, complex amplitudes A_1..A_n)."""
+def harmonic_fit(t_s, eta_m, period_s: float, n_harmonics: int = 3, trend: bool = False) -> tuple[float, np.ndarray]:
+    """Least-squares fit at the known frequency: returns (mean level, complex amplitudes A_1..A_n).
+
+    ``trend`` adds a straight line to the fit. A signal whose mean drifts by s per period otherwise
+    puts about s/pi into A_1 (a ramp's projection on the sine, whatever the number of periods), which
+    for a flap leaning 0.045 rad per period is 3 % of its amplitude (benchmarks/RESULTS.md, session 13).
+    """
     t = np.asarray(t_s, float)
     eta = np.asarray(eta_m, float)
     w = 2 * math.pi / period_s
-    cols = [np.ones_like(t)]
+    cols = [np.ones_like(t)] + ([t - t.mean()] if trend else [])
     for n in range(1, n_harmonics + 1):
         cols += [np.cos(n * w * t), np.sin(n * w * t)]
     coef, *_ = np.linalg.lstsq(np.column_stack(cols), eta, rcond=None)
+    k = 2 if trend else 1  # first harmonic's column
     # a cos + b sin = Re((a - i b) e^{i w t})
-    amps = np.array([coef[2 * n - 1] - 1j * coef[2 * n] for n in range(1, n_harmonics + 1)])
+    amps = np.array([coef[k + 2 * n] - 1j * coef[k + 2 * n + 1] for n in range(n_harmonics)])
     return float(coef[0]), amps
 
 

@@ -1,0 +1,49 @@
+"""benchmarks/period_table.py on synthetic run folders: periods aligned to the run's end, the change
+between two runs, and a clear error for a missing flap."""
+
+import importlib.util
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+spec = importlib.util.spec_from_file_location("period_table", Path("benchmarks/period_table.py"))
+pt = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(pt)
+
+TINY = Path("configs/tiny/single_flap.yaml")  # T = 0.8 s, duration 2.0 s
+
+
+def fake_run(folder: Path, amp: float, nu: float = 0.5) -> Path:
+    folder.mkdir(parents=True)
+    shutil.copy(TINY, folder / "config.yaml")
+    w = 2 * math.pi / 0.8
+    t = np.arange(0, 2.0 + 1e-9, 0.02)
+    theta = amp * np.sin(w * t)
+    energy = nu * amp**2 * w**2 * (t / 2 - np.sin(2 * w * t) / (4 * w))  # integral of nu Omega^2
+    lines = ["t_s,theta_0_rad,energy_0_j"] + [f"{a:.6f},{b:.9e},{c:.9e}" for a, b, c in zip(t, theta, energy)]
+    (folder / "timeseries.csv").write_text("\n".join(lines) + "\n")
+    return folder
+
+
+def test_table_compares_two_runs_period_by_period(tmp_path, capsys):
+    a, b = fake_run(tmp_path / "coarse", 0.10), fake_run(tmp_path / "fine", 0.11)
+    assert pt.main([str(a), str(b), "--csv", str(tmp_path / "periods.csv")]) == 0
+    out = capsys.readouterr().out
+    assert "P 0.40 s" in out and "P 1.20 s" in out and "P 0.00 s" not in out  # periods end at 2.0 s
+    last = out.strip().splitlines()[-1]
+    assert last.startswith("| fine against coarse |")
+    assert last.count("+21.0 %") == 2 and last.count("+10.0 %") == 2  # power ~ amp^2, amplitude ~ amp
+    power = 0.5 * 0.5 * 0.10**2 * (2 * math.pi / 0.8) ** 2
+    assert f"{power:.2f}" in out
+    assert len((tmp_path / "periods.csv").read_text().splitlines()) == 1 + 2 * 2
+
+
+def test_missing_flap_column_is_named(tmp_path, capsys):
+    run = fake_run(tmp_path / "one", 0.1)
+    with pytest.raises(SystemExit) as exc:
+        pt.main([str(run), "--flap", "1"])
+    assert exc.value.code == 2
+    assert "theta_1_rad" in capsys.readouterr().err

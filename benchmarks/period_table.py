@@ -30,16 +30,22 @@ from solver.wave_analysis import harmonic_fit  # noqa: E402
 from solver.wave_tank import resolve_wave_scene  # noqa: E402
 
 
-def run_periods(run: Path, flap: int) -> tuple[float, list[dict]]:
-    """(wave period in s, period_table rows of flap ``flap``) of one run folder."""
+def read_run(run: Path, flap: int) -> tuple[float, float, dict[str, np.ndarray]]:
+    """(wave period in s, run duration in s, time series of flap ``flap``: t_s, theta_rad, energy_j)."""
     cfg, scene = resolve_wave_scene(load_config(run / "config.yaml"))
     with open(run / "timeseries.csv") as fh:
         rows = list(csv.DictReader(fh))
-    needed = (f"theta_{flap}_rad", f"energy_{flap}_j")
-    if not rows or any(c not in rows[0] for c in needed):
-        raise ValueError(f"{run}/timeseries.csv has no {' or '.join(needed)} column (is there a flap {flap}?)")
-    t, theta, energy = (np.array([float(r[c]) for r in rows]) for c in ("t_s", *needed))
-    return scene.period_s, period_table(t, theta, energy, scene.period_s, cfg.run.duration_s)
+    needed = {"t_s": "t_s", "theta_rad": f"theta_{flap}_rad", "energy_j": f"energy_{flap}_j"}
+    if not rows or any(c not in rows[0] for c in needed.values()):
+        raise ValueError(f"{run}/timeseries.csv has no {needed['theta_rad']} or {needed['energy_j']} column "
+                         f"(is there a flap {flap}?)")
+    return scene.period_s, cfg.run.duration_s, {k: np.array([float(r[c]) for r in rows]) for k, c in needed.items()}
+
+
+def run_periods(run: Path, flap: int) -> list[dict]:
+    """period_table rows of flap ``flap`` of one run folder."""
+    period_s, duration_s, ts = read_run(run, flap)
+    return period_table(ts["t_s"], ts["theta_rad"], ts["energy_j"], period_s, duration_s)
 
 
 QUANTITIES = ("mean_power_w", "theta_amplitude_rad")
@@ -62,12 +68,9 @@ def window_amplitude(run: Path, summary: dict, flap: int) -> float:
     line (the drift-free value; summaries written before it have only the plain fit)."""
     if "theta_amplitude_detrended_rad" in summary:
         return summary["theta_amplitude_detrended_rad"][flap]
-    period_s = resolve_wave_scene(load_config(run / "config.yaml"))[1].period_s
-    with open(run / "timeseries.csv") as fh:
-        rows = list(csv.DictReader(fh))
-    t, theta = (np.array([float(r[c]) for r in rows]) for c in ("t_s", f"theta_{flap}_rad"))
-    window = t >= summary["power_window_s"][0] - 1e-9
-    return float(abs(harmonic_fit(t[window], theta[window], period_s, trend=True)[1][0]))
+    period_s, _, ts = read_run(run, flap)
+    window = ts["t_s"] >= summary["power_window_s"][0] - 1e-9
+    return float(abs(harmonic_fit(ts["t_s"][window], ts["theta_rad"][window], period_s, trend=True)[1][0]))
 
 
 def markdown(names: list[str], tables: list[list[dict]], last: int) -> str:
@@ -110,7 +113,7 @@ def main(argv=None) -> int:
         if missing:
             ap.error(f"RUN {run} lacks {', '.join(missing)} (a waves run folder is needed)")
     try:
-        tables = [run_periods(run, a.flap)[1] for run in runs]
+        tables = [run_periods(run, a.flap) for run in runs]
     except ValueError as exc:
         ap.error(str(exc))
     names = run_names(runs)

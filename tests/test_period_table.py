@@ -2,6 +2,7 @@
 between two runs, and a clear error for a missing flap."""
 
 import importlib.util
+import json
 import math
 import shutil
 from pathlib import Path
@@ -39,6 +40,19 @@ def test_table_compares_two_runs_period_by_period(tmp_path, capsys):
     power = 0.5 * 0.5 * 0.10**2 * (2 * math.pi / 0.8) ** 2
     assert f"{power:.2f}" in out
     assert len((tmp_path / "periods.csv").read_text().splitlines()) == 1 + 2 * 2
+
+
+def test_finished_run_gets_the_detrended_window_amplitude(tmp_path, capsys):
+    # A summary without the detrended key (written before it): the fit is made from the time series;
+    # a mean drifting 0.01 rad per period leaks into the plain fit but not into this one.
+    run = fake_run(tmp_path / "leaning", 0.10)
+    lines = (run / "timeseries.csv").read_text().splitlines()
+    rows = [line.split(",") for line in lines[1:]]
+    drifted = [f"{r[0]},{float(r[1]) - 0.01 * float(r[0]) / 0.8:.9e},{r[2]}" for r in rows]
+    (run / "timeseries.csv").write_text("\n".join([lines[0], *drifted]) + "\n")
+    (run / "summary.json").write_text(json.dumps({"theta_amplitude_rad": [0.0987], "power_window_s": [0.4, 2.0]}))
+    assert pt.main([str(run)]) == 0
+    assert "theta amplitude 0.0987 rad, detrended 0.1000 rad" in capsys.readouterr().out
 
 
 def test_missing_flap_column_is_named(tmp_path, capsys):

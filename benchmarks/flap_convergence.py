@@ -23,11 +23,15 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from period_table import window_amplitude  # noqa: E402
 from speed_accuracy import finished_runs, hdp_list, richardson, run_series, sizing_list  # noqa: E402
 
 from solver import output  # noqa: E402
 
-METRICS = (("mean_power_total_w", "P_e (W/m)"), ("theta_amplitude_rad", "angle amplitude (rad)"))
+# The plain amplitude fit takes in part of the lean's drift (solver.wave_analysis.harmonic_fit); the
+# detrended one, fitted beside a straight line, is free of it. Both are charted.
+METRICS = (("mean_power_total_w", "P_e (W/m)"), ("theta_amplitude_rad", "angle amplitude (rad)"),
+           ("theta_amplitude_detrended_rad", "amplitude, detrended (rad)"))
 
 
 def linear_reference(s: dict) -> dict:
@@ -40,17 +44,18 @@ def linear_reference(s: dict) -> dict:
 
 def collect(out: Path) -> list[dict]:
     rows = []
-    for s, base in finished_runs(out, "mean_power_total_w"):
+    for s, base, folder in finished_runs(out, "mean_power_total_w"):
         rows.append({**base, "mean_power_total_w": s["mean_power_total_w"], "theta_amplitude_rad": s["theta_amplitude_rad"][0],
+                     "theta_amplitude_detrended_rad": window_amplitude(folder, s, 0),
                      "capture_factor": s["capture_factor"], "power_window_s": s["power_window_s"], "estimated": False,
                      **linear_reference(s)})
     for sizing in sorted({r["sizing"] for r in rows}):
         own = [r for r in rows if r["sizing"] == sizing and not r["estimated"]]
         est = {key: richardson([r["dp_m"] for r in own], [r[key] for r in own]) for key, _ in METRICS}
-        if all(v is not None for v in est.values()):
+        if any(v is not None for v in est.values()):  # a metric without a monotone triple stays empty
             rows.append({"sizing": sizing, "height_over_dp": math.inf, "dp_m": 0.0, "tank_length_m": own[0]["tank_length_m"],
                          "device": "Richardson extrapolation", "estimated": True,
-                         **{key: v[0] for key, v in est.items()}, **{f"{key}_order": v[1] for key, v in est.items()}})
+                         **{key: v and v[0] for key, v in est.items()}, **{f"{key}_order": v and v[1] for key, v in est.items()}})
     return rows
 
 
@@ -60,7 +65,7 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
+    fig, axes = plt.subplots(len(METRICS), 1, figsize=(6.4, 2.9 * len(METRICS)), sharex=True)
     for ax, (key, label) in zip(axes, METRICS):
         for sizing, colour in (("sized", "tab:blue"), ("experiment", "tab:orange")):
             own = sorted((r for r in rows if r["sizing"] == sizing and not r["estimated"]), key=lambda r: r["wall_time_s"])
@@ -71,9 +76,10 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
             for r in own:
                 ax.annotate(f"H/dp {r['height_over_dp']:g}", (r["wall_time_s"], r[key]), textcoords="offset points",
                             xytext=(4, 4), fontsize=7)
-            for r in (r for r in rows if r["sizing"] == sizing and r["estimated"]):
+            for r in (r for r in rows if r["sizing"] == sizing and r["estimated"] and r[key] is not None):
                 ax.plot([own[-1]["wall_time_s"]], [r[key]], "o", mfc="none", color=colour, label=f"{sizing}: Richardson estimate")
-        lin = next((r.get(f"linear_{key}") for r in rows if r.get(f"linear_{key}") is not None), None)
+        lin_key = "linear_theta_amplitude_rad" if key.startswith("theta_amplitude") else f"linear_{key}"
+        lin = next((r.get(lin_key) for r in rows if r.get(lin_key) is not None), None)
         if lin is not None:
             ax.axhline(lin, color="k", ls=":", lw=1, label="linear potential flow (no viscous losses)")
         ax.set_ylabel(label)
@@ -81,8 +87,8 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
         ax.axvline(4 * 3600, color="grey", ls="--", lw=1)
     axes[0].legend(fontsize=7)
     axes[0].set_title(title, fontsize=9)
-    axes[1].set_xscale("log")
-    axes[1].set_xlabel("wall time (s)  [dashed: the paper's 4 h at dp 0.002 m, RTX 3090]")
+    axes[-1].set_xscale("log")
+    axes[-1].set_xlabel("wall time (s)  [dashed: the paper's 4 h at dp 0.002 m, RTX 3090]")
     output.write_png(out / "flap_convergence.png", fig)
 
 
@@ -116,6 +122,7 @@ def main(argv=None) -> int:
     plot(out, rows, f"WC{a.wc}, {a.shape}, nu = {a.damping:g}: convergence against cost ({rows[0]['device']})")
     for r in rows:
         print({k: r.get(k) for k in ("sizing", "height_over_dp", "wall_time_s", "mean_power_total_w", "theta_amplitude_rad",
+                                     "theta_amplitude_detrended_rad",
                                      "linear_mean_power_total_w", "linear_theta_amplitude_rad", "estimated")})
     return 0
 

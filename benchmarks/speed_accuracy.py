@@ -81,7 +81,8 @@ def richardson(dps: list[float], values: list[float]) -> tuple[float, float] | N
 
 
 def finished_runs(out: Path, required_key: str):
-    """(summary, the row fields every sweep shares) of each finished, healthy run under OUT/<sizing>_hdp<X>/."""
+    """(summary, the row fields every sweep shares, run folder) of each finished, healthy run under
+    OUT/<sizing>_hdp<X>/."""
     for summ in sorted(out.glob("*_hdp*/summary.json")):
         s = json.loads(summ.read_text())
         if s.get("diverged") or required_key not in s:
@@ -89,12 +90,12 @@ def finished_runs(out: Path, required_key: str):
         sc = s["wave_scene"]
         yield s, {"sizing": summ.parent.name.split("_hdp")[0], "height_over_dp": sc["height_m"] / sc["dp_m"],
                   "dp_m": sc["dp_m"], "tank_length_m": sc["tank_length_m"], "particles": s["particles"],
-                  "steps": s["steps"], "wall_time_s": s["wall_time_s"], "device": s["device"]}
+                  "steps": s["steps"], "wall_time_s": s["wall_time_s"], "device": s["device"]}, summ.parent
 
 
 def collect(out: Path) -> list[dict]:
     rows = []
-    for s, base in finished_runs(out, "wave_height_structure_m"):
+    for s, base, _ in finished_runs(out, "wave_height_structure_m"):
         sc = s["wave_scene"]
         rows.append({**base, "wave_height_m": s["wave_height_structure_m"], "target_height_m": sc["height_m"],
                      "height_error": s["wave_height_error"], "wavelength_error": s.get("wavelength_error"),

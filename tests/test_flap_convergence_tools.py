@@ -13,11 +13,12 @@ fc = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(fc)
 
 
-def fake_run(folder: Path, dp: float, power: float, theta: float):
+def fake_run(folder: Path, dp: float, power: float, theta: float, detrended: float | None = None):
     folder.mkdir(parents=True)
     s = {"diverged": False, "particles": int(1 / dp**2), "steps": int(1 / dp), "wall_time_s": 1 / dp**2.5, "device": "test",
          "wave_scene": {"height_m": 0.147, "dp_m": dp, "tank_length_m": 15.4},
-         "mean_power_total_w": power, "theta_amplitude_rad": [theta], "capture_factor": power / 100, "power_window_s": [10, 19]}
+         "mean_power_total_w": power, "theta_amplitude_rad": [theta],
+         "theta_amplitude_detrended_rad": [theta if detrended is None else detrended], "capture_factor": power / 100, "power_window_s": [10, 19]}
     (folder / "summary.json").write_text(json.dumps(s))
 
 
@@ -31,3 +32,16 @@ def test_collect_extrapolates_power_and_angle(tmp_path):
     assert est[0]["mean_power_total_w"] == pytest.approx(5.0, rel=1e-6)
     assert est[0]["theta_amplitude_rad"] == pytest.approx(0.2, rel=1e-6)
     assert est[0]["mean_power_total_w_order"] == pytest.approx(2.0, rel=1e-4)
+
+
+def test_a_metric_without_a_monotone_triple_gets_no_estimate(tmp_path):
+    # Power and plain amplitude converge; the detrended amplitude rises then falls: its estimate is
+    # left empty while the others are still extrapolated, and the chart is drawn.
+    for hdp, wiggle in ((10, 0.0), (15, 0.01), (20, 0.0)):
+        dp = 0.147 / hdp
+        fake_run(tmp_path / f"sized_hdp{hdp}", dp, 5.0 - 40 * dp**2, 0.2 - 3 * dp**2, 0.21 - 3 * dp**2 + wiggle)
+    est = [r for r in fc.collect(tmp_path) if r["estimated"]]
+    assert len(est) == 1 and est[0]["theta_amplitude_detrended_rad"] is None
+    assert est[0]["mean_power_total_w"] == pytest.approx(5.0, rel=1e-6)
+    assert fc.main(["--out", str(tmp_path), "--plot-only"]) == 0
+    assert (tmp_path / "flap_convergence.png").stat().st_size > 0

@@ -6,9 +6,10 @@
 The paper's section 3.2 study, for a single flap: each run is `owsc run configs/paper/wcN.yaml`
 with one flap of the given shape and PTO damping at the structure position, in OUT/<sizing>_hdp<X>/
 (finished runs are skipped, interrupted ones resume from their checkpoint, as in speed_accuracy.py).
-Writes OUT/results.csv and OUT/flap_convergence.png (two panels: mean absorbed power P_e and angle
-amplitude against wall time), with a Richardson estimate (hollow marker, 'estimated') where three
-resolutions of a sizing exist.
+Writes OUT/results.csv and OUT/flap_convergence.png (three panels against wall time: mean absorbed
+power P_e, angle amplitude, and the amplitude fitted beside a straight line, free of the lean's
+drift), with a Richardson estimate (hollow marker, 'estimated') for each metric whose three finest
+resolutions of a sizing are monotone.
 """
 
 from __future__ import annotations

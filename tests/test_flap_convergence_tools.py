@@ -34,14 +34,23 @@ def test_collect_extrapolates_power_and_angle(tmp_path):
     assert est[0]["mean_power_total_w_order"] == pytest.approx(2.0, rel=1e-4)
 
 
-def test_a_metric_without_a_monotone_triple_gets_no_estimate(tmp_path):
-    # Power and plain amplitude converge; the detrended amplitude rises then falls: its estimate is
-    # left empty while the others are still extrapolated, and the chart is drawn.
+def half_converged_series(folder: Path) -> None:
+    # Power and plain amplitude converge; the detrended amplitude rises then falls.
     for hdp, wiggle in ((10, 0.0), (15, 0.01), (20, 0.0)):
         dp = 0.147 / hdp
-        fake_run(tmp_path / f"sized_hdp{hdp}", dp, 5.0 - 40 * dp**2, 0.2 - 3 * dp**2, 0.21 - 3 * dp**2 + wiggle)
+        fake_run(folder / f"sized_hdp{hdp}", dp, 5.0 - 40 * dp**2, 0.2 - 3 * dp**2, 0.21 - 3 * dp**2 + wiggle)
+
+
+def test_a_metric_without_a_monotone_triple_gets_no_estimate(tmp_path):
+    # Its estimate is left empty while the others are still extrapolated.
+    half_converged_series(tmp_path)
     est = [r for r in fc.collect(tmp_path) if r["estimated"]]
     assert len(est) == 1 and est[0]["theta_amplitude_detrended_rad"] is None
     assert est[0]["mean_power_total_w"] == pytest.approx(5.0, rel=1e-6)
+
+
+def test_chart_is_drawn_with_an_empty_estimate(tmp_path):
+    pytest.importorskip("matplotlib")  # the [plots] extra; CI installs the base package only
+    half_converged_series(tmp_path)
     assert fc.main(["--out", str(tmp_path), "--plot-only"]) == 0
     assert (tmp_path / "flap_convergence.png").stat().st_size > 0

@@ -31,8 +31,10 @@ from solver import output  # noqa: E402
 
 # The plain amplitude fit takes in part of the lean's drift (solver.wave_analysis.harmonic_fit); the
 # detrended one, fitted beside a straight line, is free of it. Both are charted.
-METRICS = (("mean_power_total_w", "P_e (W/m)"), ("theta_amplitude_rad", "angle amplitude (rad)"),
-           ("theta_amplitude_detrended_rad", "amplitude, detrended (rad)"))
+# (results.csv column, axis label, the linear reference's column)
+METRICS = (("mean_power_total_w", "P_e (W/m)", "linear_mean_power_total_w"),
+           ("theta_amplitude_rad", "angle amplitude (rad)", "linear_theta_amplitude_rad"),
+           ("theta_amplitude_detrended_rad", "amplitude, detrended (rad)", "linear_theta_amplitude_rad"))
 
 
 def linear_reference(s: dict) -> dict:
@@ -52,7 +54,7 @@ def collect(out: Path) -> list[dict]:
                      **linear_reference(s)})
     for sizing in sorted({r["sizing"] for r in rows}):
         own = [r for r in rows if r["sizing"] == sizing and not r["estimated"]]
-        est = {key: richardson([r["dp_m"] for r in own], [r[key] for r in own]) for key, _ in METRICS}
+        est = {key: richardson([r["dp_m"] for r in own], [r[key] for r in own]) for key, _, _ in METRICS}
         if any(v is not None for v in est.values()):  # a metric without a monotone triple stays empty
             rows.append({"sizing": sizing, "height_over_dp": math.inf, "dp_m": 0.0, "tank_length_m": own[0]["tank_length_m"],
                          "device": "Richardson extrapolation", "estimated": True,
@@ -67,7 +69,7 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(len(METRICS), 1, figsize=(6.4, 2.9 * len(METRICS)), sharex=True)
-    for ax, (key, label) in zip(axes, METRICS):
+    for ax, (key, label, lin_key) in zip(axes, METRICS):
         for sizing, colour in (("sized", "tab:blue"), ("experiment", "tab:orange")):
             own = sorted((r for r in rows if r["sizing"] == sizing and not r["estimated"]), key=lambda r: r["wall_time_s"])
             if not own:
@@ -79,7 +81,6 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
                             xytext=(4, 4), fontsize=7)
             for r in (r for r in rows if r["sizing"] == sizing and r["estimated"] and r[key] is not None):
                 ax.plot([own[-1]["wall_time_s"]], [r[key]], "o", mfc="none", color=colour, label=f"{sizing}: Richardson estimate")
-        lin_key = "linear_theta_amplitude_rad" if key.startswith("theta_amplitude") else f"linear_{key}"
         lin = next((r.get(lin_key) for r in rows if r.get(lin_key) is not None), None)
         if lin is not None:
             ax.axhline(lin, color="k", ls=":", lw=1, label="linear potential flow (no viscous losses)")

@@ -25,8 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from solver import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
-from solver.flap_power import period_table  # noqa: E402
-from solver.wave_analysis import harmonic_fit  # noqa: E402
+from solver.flap_power import angle_amplitudes, period_table  # noqa: E402
 from solver.wave_tank import resolve_wave_scene  # noqa: E402
 
 
@@ -48,7 +47,7 @@ def run_periods(run: Path, flap: int) -> list[dict]:
     return period_table(ts["t_s"], ts["theta_rad"], ts["energy_j"], period_s, duration_s)
 
 
-QUANTITIES = ("mean_power_w", "theta_amplitude_rad")
+QUANTITIES = {"mean_power_w": 2, "theta_amplitude_rad": 3}  # the table's columns, with their decimals
 
 
 def comparable(row_of: dict, start: float, key: str) -> bool:
@@ -69,8 +68,7 @@ def window_amplitude(run: Path, summary: dict, flap: int) -> float:
     if "theta_amplitude_detrended_rad" in summary:
         return summary["theta_amplitude_detrended_rad"][flap]
     period_s, _, ts = read_run(run, flap)
-    window = ts["t_s"] >= summary["power_window_s"][0] - 1e-9
-    return float(abs(harmonic_fit(ts["t_s"][window], ts["theta_rad"][window], period_s, trend=True)[1][0]))
+    return angle_amplitudes(ts["t_s"], ts["theta_rad"], summary["power_window_s"][0], period_s, trend=True)[0]
 
 
 def markdown(names: list[str], tables: list[list[dict]], last: int) -> str:
@@ -81,9 +79,7 @@ def markdown(names: list[str], tables: list[list[dict]], last: int) -> str:
     lines = ["| run | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
 
     def cells(row_of, fmt):
-        p = [fmt(row_of[s]["mean_power_w"][0], 2) if s in row_of else "" for s in starts]
-        a = [fmt(row_of[s]["theta_amplitude_rad"][0], 3) if s in row_of else "" for s in starts]
-        return p + a
+        return [fmt(row_of[s][key][0], digits) if s in row_of else "" for key, digits in QUANTITIES.items() for s in starts]
 
     for name, row_of in zip(names, lookup):
         lines.append(f"| {name} | " + " | ".join(cells(row_of, lambda v, n: f"{v:.{n}f}")) + " |")

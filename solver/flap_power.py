@@ -49,6 +49,15 @@ def power_history(t_s, energy_j, period_s: float, steady_from_s: float, block_pe
     return blocks[::-1]
 
 
+def angle_amplitudes(t_s, angle_rad, t0_s: float, period_s: float, trend: bool = False) -> list[float]:
+    """First-harmonic angle amplitude per flap (rad) over the samples from t0_s on; ``trend`` fits a
+    straight line beside the harmonics (harmonic_fit), so that a drifting mean does not leak in."""
+    t = np.asarray(t_s, float)
+    angle = np.atleast_2d(np.asarray(angle_rad, float).T).T
+    window = t >= t0_s - 1e-9
+    return [float(abs(harmonic_fit(t[window], angle[window, f], period_s, trend=trend)[1][0])) for f in range(angle.shape[1])]
+
+
 def period_table(t_s, angle_rad, energy_j, period_s: float, end_s: float) -> list[dict]:
     """Per whole wave period, oldest first: mean power per flap (W/m, the counter's rise over the
     period), first-harmonic angle amplitude (fitted beside a straight line, so that a drifting mean
@@ -90,9 +99,8 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
     mean_power = window_mean_power(t, energy, t0, t_end)
     window = t >= t0 - 1e-9
     omega = 2 * math.pi / period_s
-    amps = [abs(harmonic_fit(t[window], angle[window, f], period_s)[1][0]) for f in range(angle.shape[1])]
-    amps_detrended = [abs(harmonic_fit(t[window], angle[window, f], period_s, trend=True)[1][0])
-                      for f in range(angle.shape[1])]
+    amps = angle_amplitudes(t, angle, t0, period_s)
+    amps_detrended = angle_amplitudes(t, angle, t0, period_s, trend=True)  # free of the lean's drift
     # Mean angle per whole period, first and last of the window: a flap pushed over by a mean head
     # difference (water carried over its top and not returned, docs/flaps.md) drifts; its power is
     # then not a steady-state value.
@@ -105,6 +113,5 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
             "mean_power_w": [float(p) for p in mean_power], "mean_power_total_w": float(sum(mean_power)),
             "mean_power_eq15_w": [float(0.5 * omega**2 * damping[-1, f] * a**2) for f, a in enumerate(amps)],
             "theta_amplitude_rad": [float(a) for a in amps],
-            # The same fit with a straight line beside it: free of the lean's drift (harmonic_fit).
             "theta_amplitude_detrended_rad": [float(a) for a in amps_detrended],
             "power_history": power_history(t, energy, period_s, steady_from_s, max_periods)}

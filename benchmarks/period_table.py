@@ -14,7 +14,6 @@ summary's window amplitude and the same fit with the straight line beside it.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import sys
 from pathlib import Path
@@ -32,13 +31,12 @@ from solver.wave_tank import resolve_wave_scene  # noqa: E402
 def read_run(run: Path, flap: int) -> tuple[float, float, dict[str, np.ndarray]]:
     """(wave period in s, run duration in s, time series of flap ``flap``: t_s, theta_rad, energy_j)."""
     cfg, scene = resolve_wave_scene(load_config(run / "config.yaml"))
-    with open(run / "timeseries.csv") as fh:
-        rows = list(csv.DictReader(fh))
     needed = {"t_s": "t_s", "theta_rad": f"theta_{flap}_rad", "energy_j": f"energy_{flap}_j"}
-    if not rows or any(c not in rows[0] for c in needed.values()):
-        raise ValueError(f"{run}/timeseries.csv has no {needed['theta_rad']} or {needed['energy_j']} column "
-                         f"(is there a flap {flap}?)")
-    return scene.period_s, cfg.run.duration_s, {k: np.array([float(r[c]) for r in rows]) for k, c in needed.items()}
+    try:
+        cols = output.read_csv_columns(run / "timeseries.csv", list(needed.values()))
+    except ValueError as exc:
+        raise ValueError(f"{exc} (is there a flap {flap}?)") from None
+    return scene.period_s, cfg.run.duration_s, {k: cols[c] for k, c in needed.items()}
 
 
 def run_periods(run: Path, flap: int) -> list[dict]:

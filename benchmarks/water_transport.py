@@ -13,7 +13,6 @@ pushes over.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 
@@ -59,12 +58,11 @@ def regions(run: Path, snapshot: str = "particles_final.npz") -> dict:
 
 
 def period_mean_angles(run: Path, period_s: float) -> list[float]:
-    with open(run / "timeseries.csv") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or "theta_0_rad" not in rows[0]:
+    try:
+        cols = output.read_csv_columns(run / "timeseries.csv", ["t_s", "theta_0_rad"])
+    except ValueError:  # a run without flaps
         return []
-    t = np.array([float(r["t_s"]) for r in rows])
-    th = np.array([float(r["theta_0_rad"]) for r in rows])
+    t, th = cols["t_s"], cols["theta_0_rad"]
     return period_means(t, th, 0.0, period_s, int(t[-1] // period_s))
 
 

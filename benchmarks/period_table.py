@@ -8,7 +8,9 @@ the run's duration, where the summary's power window ends (solver.flap_power.per
 the rise of the absorbed-energy counter over a period (W/m), the amplitude a first-harmonic fit of
 the angle over that period beside a straight line (rad), so the lean's drift does not leak into it.
 A last row compares the last two runs, period by period. For finished runs a line follows with the
-summary's window amplitude and the same fit with the straight line beside it.
+summary's window amplitude and the same fit with the straight line beside it; with two or more
+finished runs a last line gives the spread of their window power and amplitude (for runs of one
+config with a tiny perturbation, e.g. of sph.cfl, the run-to-run band a resolution change must beat).
 """
 
 from __future__ import annotations
@@ -69,6 +71,16 @@ def window_amplitude(run: Path, summary: dict, flap: int) -> float:
     return angle_amplitudes(ts["t_s"], ts["theta_rad"], summary["power_window_s"][0], period_s, trend=True)[0]
 
 
+def spread_line(power_w: list[float], theta_rad: list[float]) -> str:
+    """Mean and full range (max - min, in % of the mean) of the window power and amplitude of runs."""
+    def band(values, unit, digits):
+        m = float(np.mean(values))
+        return (f"mean {m:.{digits}f} {unit}, range {min(values):.{digits}f}-{max(values):.{digits}f} "
+                f"({100 * (max(values) - min(values)) / abs(m):.1f} % of the mean)")
+    return (f"spread over {len(power_w)} finished runs: P_e {band(power_w, 'W/m', 2)}; "
+            f"detrended theta {band(theta_rad, 'rad', 4)}")
+
+
 def markdown(names: list[str], tables: list[list[dict]], last: int) -> str:
     """Power and amplitude columns for the latest ``last`` periods any run has, one row per run."""
     starts = sorted({round(r["window_s"][0], 6) for tab in tables for r in tab})[-last:]
@@ -112,13 +124,20 @@ def main(argv=None) -> int:
         ap.error(str(exc))
     names = run_names(runs)
     print(markdown(names, tables, a.last))
+    power_w, theta_rad = [], []
     for name, run in zip(names, runs):
         summary = run / "summary.json"
         if summary.is_file():
             s = json.loads(summary.read_text())
             if "theta_amplitude_rad" in s:
+                detrended = window_amplitude(run, s, a.flap)
                 print(f"{name}: window {s['power_window_s']} s, theta amplitude {s['theta_amplitude_rad'][a.flap]:.4f} rad, "
-                      f"detrended {window_amplitude(run, s, a.flap):.4f} rad")
+                      f"detrended {detrended:.4f} rad")
+                if "mean_power_w" in s:
+                    power_w.append(s["mean_power_w"][a.flap])
+                    theta_rad.append(detrended)
+    if len(power_w) >= 2:
+        print(spread_line(power_w, theta_rad))
     if a.csv:
         output.write_csv(Path(a.csv), [{"run": n, "period_start_s": r["window_s"][0], "period_end_s": r["window_s"][1],
                                         "mean_power_w": r["mean_power_w"][0], "theta_amplitude_rad": r["theta_amplitude_rad"][0],

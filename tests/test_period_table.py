@@ -61,3 +61,18 @@ def test_missing_flap_column_is_named(tmp_path, capsys):
         pt.main([str(run), "--flap", "1"])
     assert exc.value.code == 2
     assert "theta_1_rad" in capsys.readouterr().err
+
+
+def test_spread_of_finished_runs(tmp_path, capsys):
+    # Three finished runs of one config: the last line gives the mean and full range of the window values.
+    runs = []
+    for name, power, amp in (("a", 9.0, 0.10), ("b", 10.0, 0.11), ("c", 11.0, 0.12)):
+        run = fake_run(tmp_path / name, amp)
+        (run / "summary.json").write_text(json.dumps({"theta_amplitude_rad": [amp], "theta_amplitude_detrended_rad": [amp],
+                                                      "mean_power_w": [power], "power_window_s": [0.4, 2.0]}))
+        runs.append(str(run))
+    assert pt.main(runs) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert last.startswith("spread over 3 finished runs")
+    assert "P_e mean 10.00 W/m, range 9.00-11.00 (20.0 % of the mean)" in last
+    assert "detrended theta mean 0.1100 rad, range 0.1000-0.1200 (18.2 % of the mean)" in last

@@ -70,7 +70,8 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
 
     fig, axes = plt.subplots(len(METRICS), 1, figsize=(6.4, 2.9 * len(METRICS)), sharex=True)
     for ax, (key, label, lin_key) in zip(axes, METRICS):
-        for sizing, colour in (("sized", "tab:blue"), ("experiment", "tab:orange")):
+        # Labels above the sized points and below the experiment ones: the two tanks often coincide.
+        for sizing, colour, label_offset in (("sized", "tab:blue", (4, 4)), ("experiment", "tab:orange", (4, -10))):
             own = sorted((r for r in rows if r["sizing"] == sizing and not r["estimated"]), key=lambda r: r["wall_time_s"])
             if not own:
                 continue
@@ -78,7 +79,7 @@ def plot(out: Path, rows: list[dict], title: str) -> None:
                     label=f"{sizing} tank ({own[0]['tank_length_m']:.1f} m)")
             for r in own:
                 ax.annotate(f"H/dp {r['height_over_dp']:g}", (r["wall_time_s"], r[key]), textcoords="offset points",
-                            xytext=(4, 4), fontsize=7)
+                            xytext=label_offset, fontsize=7)
             for r in (r for r in rows if r["sizing"] == sizing and r["estimated"] and r[key] is not None):
                 ax.plot([own[-1]["wall_time_s"]], [r[key]], "o", mfc="none", color=colour, label=f"{sizing}: Richardson estimate")
         lin = next((r.get(lin_key) for r in rows if r.get(lin_key) is not None), None)

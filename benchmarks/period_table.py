@@ -75,8 +75,8 @@ def spread_line(power_w: list[float], theta_rad: list[float]) -> str:
     """Mean and full range (max - min, in % of the mean) of the window power and amplitude of runs."""
     def band(values, unit, digits):
         m = float(np.mean(values))
-        return (f"mean {m:.{digits}f} {unit}, range {min(values):.{digits}f}-{max(values):.{digits}f} "
-                f"({100 * (max(values) - min(values)) / abs(m):.1f} % of the mean)")
+        share = f"{100 * (max(values) - min(values)) / abs(m):.1f} % of the mean" if m else "mean is zero"
+        return f"mean {m:.{digits}f} {unit}, range {min(values):.{digits}f}-{max(values):.{digits}f} ({share})"
     return (f"spread over {len(power_w)} finished runs: P_e {band(power_w, 'W/m', 2)}; "
             f"detrended theta {band(theta_rad, 'rad', 4)}")
 

@@ -60,7 +60,7 @@ def regions(run: Path, snapshot: str = "particles_final.npz") -> dict:
 def period_mean_angles(run: Path, period_s: float) -> list[float]:
     try:
         cols = output.read_csv_columns(run / "timeseries.csv", ["t_s", "theta_0_rad"])
-    except ValueError:  # a run without flaps
+    except output.MissingColumns:  # a run without flaps; a broken file still fails loudly
         return []
     t, th = cols["t_s"], cols["theta_0_rad"]
     return period_means(t, th, 0.0, period_s, int(t[-1] // period_s))

@@ -50,14 +50,18 @@ def write_csv(path: Path, rows: list[dict]) -> None:
     write_text(path, buf.getvalue())
 
 
+class MissingColumns(ValueError):
+    """A CSV file lacks columns a reader asked for (a value that is not a number is a plain ValueError)."""
+
+
 def read_csv_columns(path: Path, columns: list[str]) -> dict[str, np.ndarray]:
     """The named columns of a CSV file written by write_csv, as float arrays. A missing column (or an
-    empty file) raises ValueError naming the file and the columns."""
+    empty file) raises MissingColumns naming the file and the columns."""
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
     missing = [c for c in columns if not rows or c not in rows[0]]
     if missing:
-        raise ValueError(f"{path} has no {', '.join(missing)} column" + ("s" if len(missing) > 1 else ""))
+        raise MissingColumns(f"{path} has no {', '.join(missing)} column" + ("s" if len(missing) > 1 else ""))
     return {c: np.array([float(r[c]) for r in rows]) for c in columns}
 
 

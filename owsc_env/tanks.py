@@ -1,0 +1,172 @@
+"""The engine under OWSCEnv and OWSCVectorEnv: N tanks of one flap scene in one Simulator, stepped one
+control interval at a time, with action -> damping, observation, reward and reset from warm starts.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+import warp as wp
+
+from solver import load_config
+from solver.simulator import Simulator
+from solver.wave_gauges import WaveGauges
+
+from . import solver_api, warm_start
+from .action import DampingMap, check_action
+from .observation import ObservationLayout
+
+_WARNED: set[tuple[str, float]] = set()  # (scene key, episode_s): warn about the clean window once
+
+
+def load_flap_config(config, overrides, tanks: int):
+    """The config file with overrides and ``run.tanks``; ValueError naming ``config`` without flaps."""
+    cfg = load_config(config, list(overrides or []) + [f"run.tanks={tanks}"])
+    if cfg.case != "waves" or cfg.flaps.count < 1:
+        raise ValueError(f"config {str(config)!r} must be a wave scene with flaps (case: waves, flaps.count >= 1), "
+                         f"got case {cfg.case!r} with {cfg.flaps.count} flaps")
+    return cfg
+
+
+def _positive(name: str, value) -> float:
+    v = float(value)
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} must be finite and > 0 s, got {value!r}")
+    return v
+
+
+class TankBatch:
+    """``tanks`` tanks of the flap scene ``config``; see OWSCEnv for the meaning of the arguments."""
+
+    def __init__(self, config, overrides=(), *, tanks: int = 1, control_interval_s: float = 0.1,
+                 episode_s: float = 20.0, device: str | None = None, nu_min: float = 1.0, nu_max: float = 100.0,
+                 damping_map: str = "log", warm_phases: int = 8, warmup_s: float | None = None,
+                 cache_dir: str | Path | None = None, wave_phase_obs: bool = False, angle_scale_rad: float = 0.5):
+        self.control_interval_s = _positive("control_interval_s", control_interval_s)
+        self.episode_s = _positive("episode_s", episode_s)
+        if self.control_interval_s > self.episode_s * (1 + 1e-12):
+            raise ValueError(f"control_interval_s ({control_interval_s} s) must not exceed episode_s ({episode_s} s)")
+        if int(warm_phases) != warm_phases or warm_phases < 1:
+            raise ValueError(f"warm_phases must be an integer >= 1, got {warm_phases!r}")
+        # Whole control intervals; a remainder of episode_s adds one more interval.
+        self.max_steps = math.ceil(self.episode_s / self.control_interval_s - 1e-9)
+        self.damping_map = DampingMap(float(nu_min), float(nu_max), damping_map)
+
+        cfg = load_flap_config(config, overrides, tanks)
+        dev = wp.get_device(device)
+        self.sim = Simulator(cfg, device=str(dev))
+        self.scene = scene = self.sim.model.wave_scene
+        if wave_phase_obs and cfg.waves.kind != "regular":
+            raise ValueError(f"wave_phase_obs needs regular waves, the config has waves.kind={cfg.waves.kind!r}")
+        self.n_tanks, self.n_flaps = cfg.run.tanks, self.sim.n_flaps
+        x0 = cfg.tank.x0_m
+        # The gauges of the scene that stand up-wave of the first flap (its 3-gauge reflection array).
+        self.gauges_x_m = sorted(x for x in scene.gauges_x_m if x < min(scene.flaps_x_m))[:3]
+        self.gauges = WaveGauges(self.sim, [x0 + x for x in self.gauges_x_m])  # still water at t = 0
+        self.obs_layout = ObservationLayout(self.n_flaps, len(self.gauges_x_m), scene.period_s, scene.height_m,
+                                            float(angle_scale_rad), bool(wave_phase_obs))
+        self.flux_w_m = scene.energy_flux_w_m
+        self.warmup_s = warm_start.warmup_time_s(scene) if warmup_s is None else _positive("warmup_s", warmup_s)
+        self.clean_window_s = warm_start.clean_window_s(scene, self.warmup_s)
+
+        def one_tank_simulator():
+            if self.n_tanks == 1:
+                return self.sim  # still at t = 0: warm it up here rather than build a second one
+            return Simulator(load_flap_config(config, overrides, 1), device=str(dev))
+
+        cache = Path(cache_dir) if cache_dir is not None else warm_start.default_cache_dir()
+        self.warm = warm_start.load_or_make(self.sim.config, "cuda" if dev.is_cuda else "cpu", int(warm_phases),
+                                            self.warmup_s, cache, one_tank_simulator)
+        self._snapshots = [solver_api.device_snapshot(self.sim, s) for s in self.warm.snapshots]
+        if self.episode_s > self.clean_window_s and (self.warm.key, self.episode_s) not in _WARNED:
+            _WARNED.add((self.warm.key, self.episode_s))
+            warnings.warn(f"episode_s = {self.episode_s:g} s exceeds the clean window of {self.clean_window_s:.3g} s: "
+                          "waves reflected by the flap and again by the paddle reach the flap during the episode",
+                          stacklevel=3)
+
+        n = self.n_tanks
+        self.start_time_s = np.zeros(n)
+        self.steps_done = np.zeros(n, int)
+        self.action = np.zeros((n, self.n_flaps))
+        self.obs = np.zeros((n, self.obs_layout.size), np.float32)
+        self.failed = np.zeros(n, bool)
+        self.failure_text = [""] * n
+
+    # ------------------------------------------------------------------ helpers
+    def _observe(self) -> np.ndarray:
+        fs = self.sim.flap_state()
+        eta = self.gauges.read()["volume_m"]
+        t = solver_api.tank_times_s(self.sim)
+        phase = self.scene.paddle_omegas_rad_s[0] * t + self.scene.paddle_phases_rad[0]
+        return self.obs_layout.build(fs["angle_rad"], fs["omega_rad_s"], eta, self.action, phase)
+
+    def episode_time_s(self) -> np.ndarray:
+        """Time of each tank since its warm start (s)."""
+        return solver_api.tank_times_s(self.sim) - self.start_time_s
+
+    # ------------------------------------------------------------------ reset
+    def reset_tanks(self, tanks, phases) -> list[dict]:
+        """Restores warm-start phase ``phases[i]`` into tank ``tanks[i]``; their observations go to ``self.obs``."""
+        tanks = np.asarray(tanks, int)
+        for tank, k in zip(tanks, phases):
+            solver_api.restore_tank(self.sim, int(tank), self._snapshots[int(k)])
+        fs = self.sim.flap_state()
+        times = solver_api.tank_times_s(self.sim)
+        self.start_time_s[tanks] = times[tanks]
+        self.steps_done[tanks] = 0
+        self.failed[tanks] = False
+        for tank in tanks:
+            self.failure_text[tank] = ""
+        # The warm-up ran at the config's damping (pto.damping): that is the damping in force at the start.
+        self.action[tanks] = self.damping_map.to_action(fs["pto_damping"][tanks])
+        self.obs[tanks] = self._observe()[tanks]
+        return [{"time_s": float(times[t]), "warm_phase": int(k), "damping": fs["pto_damping"][t].copy()}
+                for t, k in zip(tanks, phases)]
+
+    # ------------------------------------------------------------------ step
+    def step(self, actions, name: str = "action"):
+        """Advances every live tank by one control interval with ``actions`` (tanks, flaps).
+
+        Returns obs (tanks, size) float32, reward (tanks,), truncated (tanks,) bool, one info dict per tank.
+        """
+        a = np.clip(check_action(actions, (self.n_tanks, self.n_flaps), name), -1.0, 1.0)
+        nu = self.damping_map.to_damping(a)
+        live = ~self.failed
+        self.action[live] = a[live]
+        self.sim.set_pto_damping(nu)
+        e0 = self.sim.flap_state()["energy_j"]
+        steps0 = solver_api.tank_steps(self.sim)
+        ends = self.start_time_s + (self.steps_done + 1) * self.control_interval_s
+        ends[~live] = solver_api.tank_times_s(self.sim)[~live]  # a failed tank waits for its reset
+        failures = solver_api.advance(self.sim, ends)
+        fs = self.sim.flap_state()
+        obs = self._observe()
+        energy = fs["energy_j"] - e0
+        for tank, err in failures.items():
+            self.failure_text[tank] = str(err)
+        finite = np.all(np.isfinite(obs), axis=1) & np.all(np.isfinite(energy), axis=1)
+        for tank in np.nonzero(live & ~finite)[0]:
+            if tank not in failures:
+                self.failure_text[tank] = "non-finite observation or energy without a solver failure"
+        newly = np.zeros(self.n_tanks, bool)
+        newly[list(failures)] = True
+        newly |= live & ~finite
+        self.failed |= newly
+        ok = live & ~newly
+        # A failed tank shows its last finite observation and earns nothing.
+        self.obs[ok] = obs[ok]
+        energy[~ok] = 0.0
+        reward = energy.sum(axis=1) / (self.flux_w_m * self.control_interval_s)
+        self.steps_done[live] += 1
+        truncated = (self.steps_done >= self.max_steps) | self.failed
+        steps = solver_api.tank_steps(self.sim) - steps0
+        times = solver_api.tank_times_s(self.sim)
+        infos = [{"power_w": energy[t] / self.control_interval_s, "energy_j": energy[t].copy(),
+                  "incident_flux_w_m": self.flux_w_m, "time_s": float(times[t]),
+                  "episode_time_s": float(times[t] - self.start_time_s[t]), "damping": nu[t].copy(),
+                  "solver_steps": int(steps[t]), "diverged": bool(self.failed[t]), "divergence": self.failure_text[t]}
+                 for t in range(self.n_tanks)]
+        return self.obs.copy(), reward, truncated, infos

@@ -1,0 +1,145 @@
+"""OWSCVectorEnv on the tiny single-flap scene (CPU): Gymnasium vector API, same-step autoreset,
+per-tank independence and failure isolation."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+import owsc_env
+from owsc_env import solver_api
+from solver.simulator import Simulator
+
+TINY = "configs/tiny/single_flap.yaml"
+FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,
+            nu_min=0.1, nu_max=10.0, device="cpu")
+needs_tanks = pytest.mark.skipif(not hasattr(Simulator, "restore_tank"), reason="needs per-tank clocks")
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("owsc_cache")
+
+
+def make(cache, num_envs, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the clean-window warning (tests/test_env.py)
+        return owsc_env.OWSCVectorEnv(TINY, num_envs=num_envs, cache_dir=cache, **{**FAST, **kw})
+
+
+def check_vector_api(envs, steps: int, seed: int = 5):
+    """Spaces batched from the single ones, reset/step types and shapes, observations inside the space."""
+    n = envs.num_envs
+    assert envs.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
+    assert envs.action_space == gym.vector.utils.batch_space(envs.single_action_space, n)
+    assert envs.observation_space == gym.vector.utils.batch_space(envs.single_observation_space, n)
+    obs, infos = envs.reset(seed=seed)
+    assert obs.dtype == np.float32 and obs in envs.observation_space and isinstance(infos, dict)
+    envs.action_space.seed(seed)
+    for _ in range(steps):
+        obs, rew, term, trunc, infos = envs.step(envs.action_space.sample())
+        assert obs in envs.observation_space
+        assert rew.shape == term.shape == trunc.shape == (n,)
+        assert rew.dtype == np.float64 and term.dtype == trunc.dtype == np.bool_
+        assert np.all(np.isfinite(rew))
+    return infos
+
+
+def test_vector_api_one_tank(cache):
+    check_vector_api(make(cache, 1), 2)
+
+
+def test_make_vec_uses_the_vector_entry_point(cache):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        envs = gym.make_vec("owsc_env/OWSC-v0", num_envs=1, config=TINY, cache_dir=cache, **FAST)
+    assert isinstance(envs.unwrapped, owsc_env.OWSCVectorEnv) and envs.num_envs == 1
+
+
+def test_same_step_autoreset_puts_the_final_step_in_infos(cache):
+    envs = make(cache, 1)
+    obs0, info0 = envs.reset(seed=2)
+    for k in range(3):  # episode_s / control_interval_s = 3 steps
+        obs, rew, term, trunc, infos = envs.step(np.zeros((1, 1), np.float32))
+        assert not term[0] and trunc[0] == (k == 2)
+    assert infos["_final_obs"][0] and infos["_final_info"][0]
+    final = infos["final_info"]
+    assert final["episode_time_s"][0] == pytest.approx(0.075, abs=1e-12)
+    assert final["diverged"][0] == np.False_
+    assert not np.array_equal(infos["final_obs"][0], obs[0])
+    # The returned observation and top-level info are the new episode's first (a warm-start time).
+    assert infos["time_s"][0] in envs.tanks.warm.times_s and infos["warm_phase"][0] in (0, 1)
+    assert envs.tanks.episode_time_s()[0] == 0.0
+
+
+def test_bad_actions_name_the_actions(cache):
+    envs = make(cache, 1)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError, match=r"actions must have shape \(1, 1\)"):
+        envs.step(np.zeros(1))
+    with pytest.raises(ValueError, match="actions must be finite"):
+        envs.step(np.full((1, 1), np.nan))
+    with pytest.raises(ValueError, match="num_envs"):
+        make(cache, 0)
+
+
+@needs_tanks
+def test_vector_api_four_tanks_and_own_phases(cache):
+    envs = make(cache, 4, warm_phases=4)
+    check_vector_api(envs, 4)
+    phases = [envs.reset(seed=s)[1]["warm_phase"] for s in range(6)]
+    assert any(len(set(p)) > 1 for p in phases)  # tanks draw their phases independently
+
+
+@needs_tanks
+def test_tank_in_a_batch_equals_the_tank_alone(cache):
+    """Tank 2 of four (each with its own phase and damping) follows the one-tank env bit for bit."""
+    envs = make(cache, 4)
+    envs.reset(seed=9)
+    phase2 = int(envs.tanks.reset_tanks([2], [1])[0]["warm_phase"])
+    alone = make(cache, 1)
+    alone.reset(seed=0)
+    alone.tanks.reset_tanks([0], [phase2])
+    rng = np.random.default_rng(1)
+    for _ in range(2):
+        a = rng.uniform(-1, 1, (4, 1)).astype(np.float32)
+        obs, rew, _, _, _ = envs.step(a)
+        obs1, rew1, _, _, _ = alone.step(a[2:3])
+        np.testing.assert_array_equal(obs[2], obs1[0])
+        assert rew[2] == rew1[0]
+    np.testing.assert_array_equal(envs.tanks.episode_time_s()[2], alone.tanks.episode_time_s()[0])
+
+
+def corrupt(sim, tank: int):
+    """Puts a NaN velocity into one particle of ``tank``: the state a blown-up step leaves."""
+    snap = solver_api.save_tank(sim, tank)
+    key = next(k for k in snap if k.split(".")[-1] == "vel")
+    snap[key] = snap[key].copy()
+    snap[key][7] = np.nan
+    solver_api.restore_tank(sim, tank, solver_api.device_snapshot(sim, snap))
+
+
+@needs_tanks
+def test_one_diverging_tank_leaves_the_others_bit_equal(cache):
+    actions = np.array([[0.3], [-0.4], [0.8], [0.0]], np.float32)
+    runs = []
+    for broken in (False, True):
+        envs = make(cache, 4, episode_s=1.0)
+        envs.reset(seed=4)
+        if broken:
+            corrupt(envs.sim, 1)
+        steps = [envs.step(actions) for _ in range(2)]
+        runs.append((steps, envs.sim.particles()))
+    (clean, parts_clean), (broken, parts_broken) = runs
+    obs, rew, term, trunc, infos = broken[0]
+    assert trunc[1] and not trunc[[0, 2, 3]].any() and rew[1] == 0.0
+    assert infos["final_info"]["diverged"][1] and "non-finite" in infos["final_info"]["divergence"][1]
+    assert np.all(np.isfinite(infos["final_obs"][1])) and np.all(np.isfinite(obs))
+    for (o_c, r_c, *_), (o_b, r_b, *_) in zip(clean, broken):
+        np.testing.assert_array_equal(o_c[[0, 2, 3]], o_b[[0, 2, 3]])
+        np.testing.assert_array_equal(r_c[[0, 2, 3]], r_b[[0, 2, 3]])
+    others = np.isin(parts_clean["tank"], [0, 2, 3])
+    for k in ("pos", "vel", "rho"):
+        np.testing.assert_array_equal(parts_clean[k][others], parts_broken[k][others])

@@ -36,7 +36,7 @@ def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None
         # The State arrays are in cell order; particle ids below n_per_tank are tank 0.
         pos, kind, pid = snap["particles.pos"], snap["particles.kind"], snap["particles.pid"]
         own = (pid < n_per_tank) & (kind == 0)
-        return pos[own, 0], float(snap["state.clock"][CLOCK_T])
+        return pos[own, 0], float(np.atleast_2d(snap["state.clock"])[0, CLOCK_T])  # (3,) before per-tank clocks
     with np.load(path) as d:
         return d["pos"][d["kind"] == 0, 0], None
 

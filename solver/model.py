@@ -66,6 +66,9 @@ class Model:
         return self.n_tanks * self.bodies_per_tank
 
 
+PARTICLE_FIELDS = ("pos", "vel", "rho", "pos0", "vel0", "rho0", "pid", "kind", "mass")
+
+
 @dataclass
 class ParticleArrays:
     """Per-slot particle data in cell-sorted order (``*0``: start-of-step or previous-step values)."""
@@ -81,7 +84,7 @@ class ParticleArrays:
     mass: wp.array  # kg per m of width: initial density x dp^2, so every particle starts with volume dp^2
 
     def names(self):
-        return ("pos", "vel", "rho", "pos0", "vel0", "rho0", "pid", "kind", "mass")
+        return PARTICLE_FIELDS
 
     def assign_from(self, other: "ParticleArrays") -> None:
         """Device copy of every array of ``other`` into this buffer."""
@@ -100,11 +103,16 @@ class ParticleArrays:
 
 @dataclass
 class State:
-    """Everything that changes in time: particles, the device clock, body poses."""
+    """Everything that changes in time: particles, each tank's device clock, body poses.
+
+    After every sort the slots of tank w are the contiguous range [w n_per_tank, (w + 1) n_per_tank)
+    (cell keys start with the tank index), which is what lets one tank be saved or restored alone.
+    """
 
     particles: ParticleArrays
-    clock: wp.array  # float64 [t, dt, t_end]
-    steps: wp.array  # int32 [time steps taken]
+    clock: wp.array  # float64 (tanks, 3): [t, dt, t_end] of each tank (s)
+    steps: wp.array  # int32 (tanks,): time steps each tank has taken (dt > 0)
+    batch_steps: wp.array  # int32 [steps launched for the whole batch]
     body_disp: wp.array  # vec2d per body (m)
     body_angle: wp.array  # float64 per body (rad)
     body_lin_vel: wp.array  # vec2 per body (m/s)
@@ -250,8 +258,8 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
     omega_start = pad(per_body("start_omega_rad_s", np.float32))
     state = State(
         particles=particles,
-        clock=wp.zeros(3, wp.float64, device=dev),
-        steps=wp.zeros(1, wp.int32, device=dev),
+        clock=wp.zeros((n_tanks, 3), wp.float64, device=dev),
+        steps=wp.zeros(n_tanks, wp.int32, device=dev), batch_steps=wp.zeros(1, wp.int32, device=dev),
         body_disp=wp.zeros(nbt, wp.vec2d, device=dev), body_angle=wp.array(angle_start, wp.float64, device=dev),
         body_lin_vel=wp.zeros(nbt, wp.vec2, device=dev), body_omega=wp.array(omega_start, float, device=dev),
         body_angle0=wp.zeros(nbt, wp.float64, device=dev), body_omega0=wp.zeros(nbt, float, device=dev),

@@ -41,8 +41,10 @@ class Workspace:
     red_acc: wp.array
     red_visc: wp.array
     red_vel: wp.array
-    fail_info: wp.array  # int32 [count, code, particle id, -]
-    fail_vals: wp.array  # float64 [x, z, value, t]
+    fail_info: wp.array  # int32 (tanks, 4): [count, code, particle id, -] of each tank's first failure
+    fail_vals: wp.array  # float64 (tanks, 4): [x, z, value, t]
+    block: wp.array  # int32 [steps taken in the current block]
+    running: wp.array  # int32 [1 while a healthy tank is short of its end time and the block has steps left]
     torque: wp.array  # float per body: fluid torque about the hinge, summed by the current stage
     key_bits: int
 
@@ -50,6 +52,7 @@ class Workspace:
     def create(model: Model) -> "Workspace":
         n, dev = model.n, model.device
         total_cells = model.n_tanks * model.params.ncells
+        slots = model.n_tanks * REDUCE_SLOTS
         return Workspace(
             alt=ParticleArrays.empty(n, dev),
             keys=wp.zeros(2 * n, wp.int32, device=dev), perm=wp.zeros(2 * n, wp.int32, device=dev),
@@ -58,9 +61,11 @@ class Workspace:
             sound=wp.zeros(n, float, device=dev), volume=wp.zeros(n, float, device=dev), drho_dt=wp.zeros(n, float, device=dev),
             accel=wp.zeros(n, wp.vec2, device=dev), grad_c=wp.zeros(n, wp.vec2, device=dev),
             div_r=wp.zeros(n, float, device=dev),
-            red_acc=wp.zeros(REDUCE_SLOTS, float, device=dev), red_visc=wp.zeros(REDUCE_SLOTS, float, device=dev),
-            red_vel=wp.zeros(REDUCE_SLOTS, float, device=dev),
-            fail_info=wp.zeros(4, wp.int32, device=dev), fail_vals=wp.zeros(4, wp.float64, device=dev),
+            red_acc=wp.zeros(slots, float, device=dev), red_visc=wp.zeros(slots, float, device=dev),
+            red_vel=wp.zeros(slots, float, device=dev),
+            fail_info=wp.zeros((model.n_tanks, 4), wp.int32, device=dev),
+            fail_vals=wp.zeros((model.n_tanks, 4), wp.float64, device=dev),
+            block=wp.zeros(1, wp.int32, device=dev), running=wp.zeros(1, wp.int32, device=dev),
             torque=wp.zeros(max(model.n_bodies, 1), float, device=dev),
             key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))))
 
@@ -93,8 +98,9 @@ def interact(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: b
 
 
 def time_step(model: Model, state: State, ws: Workspace, a: ParticleArrays):
-    wp.launch(ki.compute_time_step, 1, inputs=[model.params, ws.red_acc, ws.red_visc, ws.red_vel, state.clock,
-                                                ws.fail_info, ws.fail_vals, a.pid, a.pos],
+    """Each tank's dt from its own criteria (0 for a tank at its end time or failed)."""
+    wp.launch(ki.compute_time_step, model.n_tanks, inputs=[model.params, ws.red_acc, ws.red_visc, ws.red_vel, state.clock,
+                                                            ws.fail_info, ws.fail_vals, a.pid],
               device=model.device)
 
 
@@ -102,7 +108,7 @@ def body_motion(model: Model, state: State, control: Control, time_fraction: flo
     if model.n_bodies == 0:
         return
     wp.launch(ki.prescribed_body_motion, model.n_bodies,
-              inputs=[state.clock, time_fraction, control.motion_kind, control.amp, control.omega, control.phase,
+              inputs=[state.clock, model.bodies_per_tank, time_fraction, control.motion_kind, control.amp, control.omega, control.phase,
                       control.ramp_s, state.body_disp, state.body_angle, state.body_lin_vel, state.body_omega],
               device=model.device)
 
@@ -115,7 +121,7 @@ def hinged_bodies(model: Model, state: State, control: Control, ws: Workspace, a
     wp.launch(kb.hinge_torque, model.n, inputs=[a.kind, a.pid, model.body_of, a.pos, ws.accel, a.mass,
                                                  model.ref_pos, model.body_pivot, ws.torque], device=model.device)
     wp.launch(kb.hinge_update, model.n_bodies,
-              inputs=[model.params, state.clock, stage, control.motion_kind, model.body_inertia, model.body_mass,
+              inputs=[model.params, state.clock, model.bodies_per_tank, stage, control.motion_kind, model.body_inertia, model.body_mass,
                       model.body_cg, model.body_angle_limit, control.pto_damping, ws.torque, state.body_angle,
                       state.body_omega, state.body_angle0, state.body_omega0, state.body_torque, state.body_energy],
               device=model.device)
@@ -135,7 +141,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
     time_step(model, state, ws, b)
     body_motion(model, state, control, 0.5)
     hinged_bodies(model, state, control, ws, b, kb.STAGE_PREDICT)
-    wp.launch(ki.symplectic_predictor, n, inputs=[p, state.clock, b.kind, b.pid, *_body_inputs(model, state),
+    wp.launch(ki.symplectic_predictor, n, inputs=[p, state.clock, b.kind, b.pid, model.world, *_body_inputs(model, state),
                                                    ws.drho_dt, ws.accel, b.pos, b.vel, b.rho, b.pos0, b.vel0, b.rho0],
               device=dev)
     # Corrector: forces at t^n+1/2 (with shifting sums), full step to t^n+1 from t^n.
@@ -147,7 +153,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
                                                    model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel, ws.grad_c,
                                                    ws.div_r, a.pos, a.vel, a.rho, a.pos0, a.vel0, a.rho0,
                                                    ws.fail_info, ws.fail_vals], device=dev)
-    wp.launch(ki.advance_clock, 1, inputs=[state.clock, state.steps], device=dev)
+    wp.launch(ki.advance_clock, model.n_tanks, inputs=[state.clock, state.steps], device=dev)
 
 
 def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
@@ -164,7 +170,7 @@ def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
                                             b.pos, b.vel, b.rho, b.vel0, b.rho0, ws.fail_info, ws.fail_vals],
               device=dev)
     a.assign_from(b)
-    wp.launch(ki.advance_clock, 1, inputs=[state.clock, state.steps], device=dev)
+    wp.launch(ki.advance_clock, model.n_tanks, inputs=[state.clock, state.steps], device=dev)
 
 
 STEPPERS = {"symplectic": step_symplectic, "verlet": step_verlet}

@@ -15,7 +15,7 @@ def integrate(torque_of_t, inertia, nu, dt, t_end, mass=0.0, cg=(0.0, 0.0), limi
     dev = "cpu"
     p = SphParams()
     p.gravity = wp.vec2(0.0, -g)
-    clock = wp.array([0.0, dt, 0.0], wp.float64, device=dev)
+    clock = wp.array([[0.0, dt, 0.0]], wp.float64, device=dev)  # one tank: [t, dt, t_end]
     arrays = dict(
         motion_kind=wp.array([3], wp.int32, device=dev), inertia=wp.array([inertia], float, device=dev),
         mass=wp.array([mass], float, device=dev), cg=wp.array([cg], wp.vec2, device=dev),
@@ -26,7 +26,7 @@ def integrate(torque_of_t, inertia, nu, dt, t_end, mass=0.0, cg=(0.0, 0.0), limi
     fluid_torque, energy = wp.zeros(1, float, device=dev), wp.zeros(1, wp.float64, device=dev)
 
     def launch(stage):
-        wp.launch(kb.hinge_update, 1, inputs=[p, clock, stage, arrays["motion_kind"], arrays["inertia"], arrays["mass"],
+        wp.launch(kb.hinge_update, 1, inputs=[p, clock, 1, stage, arrays["motion_kind"], arrays["inertia"], arrays["mass"],
                                                arrays["cg"], arrays["limit"], arrays["pto"], torque, angle, omega,
                                                angle0, omega0, fluid_torque, energy], device=dev)
 

@@ -8,10 +8,9 @@ The absorbed energy adds the PTO torque times the rotation of each step, nu Omeg
 
 import warp as wp
 
-from .common import HINGED, SphParams
+from .common import CLOCK_DT, HINGED, SphParams
 
 HINGE = wp.constant(3)  # Control.motion_kind of a hinged (dynamic) body
-T, DT = 0, 1
 STAGE_PREDICT, STAGE_CORRECT, STAGE_EULER = 0, 1, 2
 
 
@@ -51,18 +50,25 @@ def gravity_torque(angle: float, mass: float, cg: wp.vec2, p: SphParams) -> floa
 
 
 @wp.kernel
-def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64), stage: int, motion_kind: wp.array(dtype=wp.int32),
+def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), bodies_per_tank: int, stage: int,
+                 motion_kind: wp.array(dtype=wp.int32),
                  inertia: wp.array(dtype=float), body_mass: wp.array(dtype=float), cg: wp.array(dtype=wp.vec2),
                  angle_limit: wp.array(dtype=float), pto_damping: wp.array(dtype=float),
                  torque: wp.array(dtype=float), body_angle: wp.array(dtype=wp.float64),
                  body_omega: wp.array(dtype=float), angle0: wp.array(dtype=wp.float64),
                  omega0: wp.array(dtype=float), fluid_torque: wp.array(dtype=float),
                  energy: wp.array(dtype=wp.float64)):
-    """Symplectic predictor (stage 0: to t + dt/2), corrector (stage 1: to t + dt), or one Euler step (2)."""
+    """Symplectic predictor (stage 0: to t + dt/2), corrector (stage 1: to t + dt), or one Euler step (2).
+
+    A tank with dt = 0 (arrived at its end time, or failed) is left as it is: its fluid torque stays
+    the one of its last real step.
+    """
     b = wp.tid()
     if motion_kind[b] != HINGE:
         return
-    dt = float(clock[DT])
+    dt = float(clock[b / bodies_per_tank, CLOCK_DT])
+    if dt == 0.0:
+        return
     I = inertia[b]
     nu = pto_damping[b]
     if stage == STAGE_PREDICT or stage == STAGE_EULER:

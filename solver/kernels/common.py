@@ -25,7 +25,7 @@ FAIL_DOMAIN = wp.constant(3)
 FAIL_WALL = wp.constant(4)
 FAIL_DT = wp.constant(5)
 
-# Number of slots used to spread the atomic max reductions of the time-step criteria.
+# Slots per tank that spread the atomic max reductions of the time-step criteria (each tank has its own).
 REDUCE_SLOTS = 256
 
 
@@ -121,16 +121,26 @@ def rel_pos(a: wp.vec2d, b: wp.vec2d) -> wp.vec2:
     return wp.vec2(wp.float32(a[0] - b[0]), wp.float32(a[1] - b[1]))
 
 
+# Entries of each tank's row of the device clock, State.clock[tank] = [t, dt, t_end] (float64, s).
+CLOCK_T, CLOCK_DT, CLOCK_T_END = 0, 1, 2
+# Entries of each tank's row of the failure record: Workspace.fail_info[tank] = [count, code, particle id, -]
+# and Workspace.fail_vals[tank] = [x, z, value, t].
+FAIL_COUNT, FAIL_CODE, FAIL_PARTICLE = 0, 1, 2
+
+
 @wp.func
-def report_failure(code: int, slot: int, value: float, pos: wp.vec2d,
-                   fail_info: wp.array(dtype=wp.int32), fail_vals: wp.array(dtype=wp.float64),
-                   pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64)):
-    """Records the first failure seen: fail_info = [count, code, particle id, step]."""
-    old = wp.atomic_add(fail_info, 0, 1)
+def report_failure(code: int, slot: int, value: float, pos: wp.vec2d, tank: int,
+                   fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
+                   pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64, ndim=2)):
+    """Records the first failure seen in ``tank`` (slot < 0: no particle); a failed tank takes no more steps."""
+    old = wp.atomic_add(fail_info, tank, 0, 1)
     if old == 0:
-        fail_info[1] = code
-        fail_info[2] = pid[slot]
-        fail_vals[0] = pos[0]
-        fail_vals[1] = pos[1]
-        fail_vals[2] = wp.float64(value)
-        fail_vals[3] = clock[0]
+        fail_info[tank, 1] = code
+        if slot >= 0:
+            fail_info[tank, 2] = pid[slot]
+        else:
+            fail_info[tank, 2] = -1
+        fail_vals[tank, 0] = pos[0]
+        fail_vals[tank, 1] = pos[1]
+        fail_vals[tank, 2] = wp.float64(value)
+        fail_vals[tank, 3] = clock[tank, 0]

@@ -1,30 +1,32 @@
 """Time integration: time-step criteria, symplectic predictor/corrector, Verlet, body motion, checks.
 
-The clock lives on the device (``clock = [t, dt, t_end]``, float64) so that a block of
-steps can be captured in one CUDA graph: each step's dt is clamped to reach ``t_end`` exactly, and
-steps taken once ``t_end`` is reached have dt = 0 and change nothing.
+Each tank keeps its own clock on the device (``clock[tank] = [t, dt, t_end]``, float64) and its
+own time step from its own criteria, so a tank's trajectory does not depend on the other tanks of
+its batch. A block of steps can be captured in one CUDA graph: each step's dt is clamped to reach
+the tank's ``t_end`` exactly; a tank that has reached it (or has failed) has dt = 0, and every
+kernel leaves a tank with dt = 0 untouched.
 """
 
 import warp as wp
 
-from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, FLUID, HINGED, MOVING, REDUCE_SLOTS,
-                     SphParams, damping_factor, report_failure, settling_factor)
+from .common import (CLOCK_DT, CLOCK_T, CLOCK_T_END, FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, FLUID,
+                     HINGED, MOVING, REDUCE_SLOTS, SphParams, damping_factor, report_failure, settling_factor)
 
-# Index of each clock entry.
-T, DT, T_END = 0, 1, 2
+T, DT, T_END = CLOCK_T, CLOCK_DT, CLOCK_T_END
 
 
 @wp.kernel
 def compute_time_step(p: SphParams, red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float),
-                      red_vel: wp.array(dtype=float), clock: wp.array(dtype=wp.float64),
-                      fail_info: wp.array(dtype=wp.int32),
-                      fail_vals: wp.array(dtype=wp.float64), pid: wp.array(dtype=wp.int32),
-                      pos: wp.array(dtype=wp.vec2d)):
-    """DualSPHysics criteria: dt = CFL min(sqrt(h/|a|max), h / (max(c0, 10 |v|max) + h max|v.r/(r^2+eta^2)|))."""
+                      red_vel: wp.array(dtype=float), clock: wp.array(dtype=wp.float64, ndim=2),
+                      fail_info: wp.array(dtype=wp.int32, ndim=2),
+                      fail_vals: wp.array(dtype=wp.float64, ndim=2), pid: wp.array(dtype=wp.int32)):
+    """Per tank, DualSPHysics criteria: dt = CFL min(sqrt(h/|a|max), h / (max(c0, 10 |v|max) + h max|v.r/(r^2+eta^2)|))."""
+    w = wp.tid()
     acc_max = float(0.0)
     visc_max = float(0.0)
     vel_max = float(0.0)
-    for s in range(REDUCE_SLOTS):
+    for k in range(REDUCE_SLOTS):
+        s = w * REDUCE_SLOTS + k
         acc_max = wp.max(acc_max, red_acc[s])
         visc_max = wp.max(visc_max, red_visc[s])
         vel_max = wp.max(vel_max, red_vel[s])
@@ -36,30 +38,52 @@ def compute_time_step(p: SphParams, red_acc: wp.array(dtype=float), red_visc: wp
         dt_f = wp.sqrt(p.h / acc_max)
     dt_cv = p.h / (wp.max(p.c0, 10.0 * vel_max) + p.h * visc_max)
     dt = wp.float64(p.cfl * wp.min(dt_f, dt_cv))
-    remaining = clock[T_END] - clock[T]
-    if remaining <= wp.float64(0.0):
+    remaining = clock[w, T_END] - clock[w, T]
+    if remaining <= wp.float64(0.0) or fail_info[w, 0] > 0:
         dt = wp.float64(0.0)
     else:
         # A non-finite reduction (NaN forces) or a collapsed step is a failure, not a tiny step.
         if not (dt >= wp.float64(p.dt_min)):
-            report_failure(FAIL_DT, 0, float(dt), pos[0], fail_info, fail_vals, pid, clock)
+            report_failure(FAIL_DT, -1, float(dt), wp.vec2d(), w, fail_info, fail_vals, pid, clock)
             dt = wp.float64(0.0)
         # Avoid leaving a sliver of a step before t_end.
-        if dt >= remaining or remaining - dt < wp.float64(0.05) * dt:
+        elif dt >= remaining or remaining - dt < wp.float64(0.05) * dt:
             dt = wp.min(remaining, wp.float64(1.05) * dt)
-    clock[DT] = dt
+    clock[w, DT] = dt
 
 
 @wp.kernel
-def advance_clock(clock: wp.array(dtype=wp.float64), steps: wp.array(dtype=wp.int32)):
-    dt = clock[DT]
+def advance_clock(clock: wp.array(dtype=wp.float64, ndim=2), steps: wp.array(dtype=wp.int32)):
+    """One thread per tank: t += dt (landing exactly on t_end), steps counts the steps with dt > 0."""
+    w = wp.tid()
+    dt = clock[w, DT]
     if dt > wp.float64(0.0):
-        remaining = clock[T_END] - clock[T]
+        remaining = clock[w, T_END] - clock[w, T]
         if dt >= remaining:
-            clock[T] = clock[T_END]
+            clock[w, T] = clock[w, T_END]
         else:
-            clock[T] = clock[T] + dt
-        steps[0] = steps[0] + 1
+            clock[w, T] = clock[w, T] + dt
+        steps[w] = steps[w] + 1
+
+
+@wp.kernel
+def count_running(clock: wp.array(dtype=wp.float64, ndim=2), fail_info: wp.array(dtype=wp.int32, ndim=2),
+                  n_tanks: int, block: wp.array(dtype=wp.int32), block_steps: int, batch_steps: wp.array(dtype=wp.int32),
+                  count_step: int, running: wp.array(dtype=wp.int32)):
+    """running[0] = 1 while a healthy tank is short of its t_end and the block has steps left.
+
+    With count_step = 1 it first counts the step just taken (block and batch counters).
+    """
+    if count_step != 0:
+        block[0] = block[0] + 1
+        batch_steps[0] = batch_steps[0] + 1
+    any_left = int(0)
+    for w in range(n_tanks):
+        if fail_info[w, 0] == 0 and clock[w, T] < clock[w, T_END]:
+            any_left = 1
+    if block[0] >= block_steps:
+        any_left = 0
+    running[0] = any_left
 
 
 @wp.func
@@ -73,7 +97,7 @@ def smooth_ramp(t: float, ramp_s: float) -> float:
 
 
 @wp.kernel
-def prescribed_body_motion(clock: wp.array(dtype=wp.float64), time_fraction: float,
+def prescribed_body_motion(clock: wp.array(dtype=wp.float64, ndim=2), bodies_per_tank: int, time_fraction: float,
                            motion_kind: wp.array(dtype=wp.int32), amp: wp.array(dtype=float, ndim=2),
                            omega: wp.array(dtype=float, ndim=2), phase: wp.array(dtype=float, ndim=2),
                            ramp_s: wp.array(dtype=float), body_disp: wp.array(dtype=wp.vec2d),
@@ -85,7 +109,10 @@ def prescribed_body_motion(clock: wp.array(dtype=wp.float64), time_fraction: flo
     angle tips the top towards +x).
     """
     b = wp.tid()
-    t64 = clock[T] + wp.float64(time_fraction) * clock[DT]
+    w = b / bodies_per_tank
+    if clock[w, DT] == wp.float64(0.0):
+        return
+    t64 = clock[w, T] + wp.float64(time_fraction) * clock[w, DT]
     t = float(t64)
     s = float(0.0)
     ds = float(0.0)
@@ -141,22 +168,22 @@ def move_boundary(i: int, pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype
 
 
 @wp.func
-def check_fluid(i: int, x: wp.vec2d, v: wp.vec2, r: float, p: SphParams, bounds: wp.vec4d,
-                fail_info: wp.array(dtype=wp.int32), fail_vals: wp.array(dtype=wp.float64),
-                pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64)):
+def check_fluid(i: int, x: wp.vec2d, v: wp.vec2, r: float, p: SphParams, bounds: wp.vec4d, w: int,
+                fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
+                pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64, ndim=2)):
     """Non-finite values, density outside its band, fluid behind a wall face (bounds = xmin, xmax, zmin, -)."""
     finite = wp.isfinite(x[0]) and wp.isfinite(x[1]) and wp.isfinite(v[0]) and wp.isfinite(v[1]) and wp.isfinite(r)
     if not finite:
-        report_failure(FAIL_NONFINITE, i, r, x, fail_info, fail_vals, pid, clock)
+        report_failure(FAIL_NONFINITE, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif r < p.rho_min or r > p.rho_max:
-        report_failure(FAIL_DENSITY, i, r, x, fail_info, fail_vals, pid, clock)
+        report_failure(FAIL_DENSITY, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif x[0] < bounds[0] or x[0] > bounds[1] or x[1] < bounds[2]:
-        report_failure(FAIL_WALL, i, r, x, fail_info, fail_vals, pid, clock)
+        report_failure(FAIL_WALL, i, r, x, w, fail_info, fail_vals, pid, clock)
 
 
 @wp.kernel
-def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64), kind: wp.array(dtype=wp.int32),
-                         pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
+def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), kind: wp.array(dtype=wp.int32),
+                         pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
                          ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
                          body_disp: wp.array(dtype=wp.vec2d), body_angle: wp.array(dtype=wp.float64),
                          body_lin_vel: wp.array(dtype=wp.vec2), body_omega: wp.array(dtype=float),
@@ -165,7 +192,10 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
                          pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float)):
     """Half step: keeps the start-of-step values in *0 arrays and moves to t + dt/2."""
     i = wp.tid()
-    half = float(clock[DT]) * 0.5
+    dt = float(clock[world[pid[i]], DT])
+    if dt == 0.0:
+        return
+    half = dt * 0.5
     x = pos[i]
     v = vel[i]
     r = rho[i]
@@ -185,7 +215,7 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
 
 
 @wp.kernel
-def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64), kind: wp.array(dtype=wp.int32),
+def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), kind: wp.array(dtype=wp.int32),
                          pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32),
                          bounds: wp.array(dtype=wp.vec4d), damping: wp.array(dtype=wp.vec2d),
                          body_of: wp.array(dtype=wp.int32), ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
@@ -195,10 +225,13 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
                          grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                          pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                          pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
-                         fail_info: wp.array(dtype=wp.int32), fail_vals: wp.array(dtype=wp.float64)):
+                         fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2)):
     """Full step from the start-of-step values with the mid-step rates; shifting; health checks."""
     i = wp.tid()
-    dt = float(clock[DT])
+    w = world[pid[i]]
+    dt = float(clock[w, DT])
+    if dt == 0.0:
+        return
     k = kind[i]
     rho_half = rho[i]
     eps = -drho_dt[i] / rho_half * dt
@@ -206,8 +239,8 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
     if k == FLUID:
         v0 = vel0[i]
         x0 = pos0[i]
-        zone = damping[world[pid[i]]]
-        v = (v0 + accel[i] * dt) * (settling_factor(clock[T], dt, p) * damping_factor(x0, dt, zone, p))
+        zone = damping[w]
+        v = (v0 + accel[i] * dt) * (settling_factor(clock[w, T], dt, p) * damping_factor(x0, dt, zone, p))
         dx = (v + v0) * (0.5 * dt)
         if p.shift_enabled != 0 and div_r[i] >= p.shift_fs_threshold:
             dx += grad_c[i] * (p.shift_coef * p.h * wp.length(v) * dt)
@@ -215,7 +248,7 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
         pos[i] = x
         vel[i] = v
         rho[i] = r
-        check_fluid(i, x, v, r, p, bounds[world[pid[i]]], fail_info, fail_vals, pid, clock)
+        check_fluid(i, x, v, r, p, bounds[w], w, fail_info, fail_vals, pid, clock)
     else:
         rho[i] = wp.max(r, p.rho0)
         if k == MOVING or k == HINGED:
@@ -224,7 +257,7 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64), kind: 
 
 
 @wp.kernel
-def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64), steps: wp.array(dtype=wp.int32),
+def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps: wp.array(dtype=wp.int32),
                   kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32),
                   bounds: wp.array(dtype=wp.vec4d), damping: wp.array(dtype=wp.vec2d), body_of: wp.array(dtype=wp.int32),
                   ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
@@ -234,13 +267,14 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64), steps: wp.arr
                   grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                   pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                   vel_prev: wp.array(dtype=wp.vec2), rho_prev: wp.array(dtype=float),
-                  fail_info: wp.array(dtype=wp.int32), fail_vals: wp.array(dtype=wp.float64)):
+                  fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2)):
     """Verlet (DualSPHysics form): leapfrog from n-1 with 2 dt, an Euler step every verlet_euler_every."""
     i = wp.tid()
-    dt = float(clock[DT])
+    w = world[pid[i]]
+    dt = float(clock[w, DT])
     if dt == 0.0:
         return
-    euler = (steps[0] % p.verlet_euler_every) == 0
+    euler = (steps[w] % p.verlet_euler_every) == 0
     k = kind[i]
     v = vel[i]
     r = rho[i]
@@ -252,7 +286,7 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64), steps: wp.arr
         v_new = vel_prev[i] + a * (2.0 * dt)
         if euler:
             v_new = v + a * dt
-        v_new = v_new * (settling_factor(clock[T], dt, p) * damping_factor(pos[i], dt, damping[world[pid[i]]], p))
+        v_new = v_new * (settling_factor(clock[w, T], dt, p) * damping_factor(pos[i], dt, damping[w], p))
         rho_prev[i] = r
         vel_prev[i] = v
         vel[i] = v_new
@@ -263,7 +297,7 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64), steps: wp.arr
         xn = wp.vec2d(x[0] + wp.float64(dx[0]), x[1] + wp.float64(dx[1]))
         pos[i] = xn
         rho[i] = r_new
-        check_fluid(i, xn, v_new, r_new, p, bounds[world[pid[i]]], fail_info, fail_vals, pid, clock)
+        check_fluid(i, xn, v_new, r_new, p, bounds[w], w, fail_info, fail_vals, pid, clock)
     else:
         rho_prev[i] = r
         rho[i] = wp.max(r_new, p.rho0)

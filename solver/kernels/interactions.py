@@ -156,7 +156,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     if is_fluid:
         acc += p.gravity
     if is_fluid and reduce_dt != 0:
-        slot = i % REDUCE_SLOTS
+        slot = c[0] * REDUCE_SLOTS + i % REDUCE_SLOTS  # each tank's own slots: its own time step
         wp.atomic_max(red_acc, slot, wp.length(acc))
         wp.atomic_max(red_visc, slot, visc_max)
         wp.atomic_max(red_vel, slot, wp.length(vi))

@@ -15,8 +15,8 @@ from .common import FAIL_DOMAIN, SphParams, report_failure
 def compute_cell_keys(pos: wp.array(dtype=wp.vec2d), world: wp.array(dtype=wp.int32),
                       pid: wp.array(dtype=wp.int32), grid_origin: wp.array(dtype=wp.vec2d),
                       p: SphParams, keys: wp.array(dtype=wp.int32), perm: wp.array(dtype=wp.int32),
-                      fail_info: wp.array(dtype=wp.int32), fail_vals: wp.array(dtype=wp.float64),
-                      clock: wp.array(dtype=wp.float64)):
+                      fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
+                      clock: wp.array(dtype=wp.float64, ndim=2)):
     i = wp.tid()
     w = world[pid[i]]
     o = grid_origin[w]
@@ -31,7 +31,7 @@ def compute_cell_keys(pos: wp.array(dtype=wp.vec2d), world: wp.array(dtype=wp.in
         cx = int(fx)
         cz = int(fz)
     else:
-        report_failure(FAIL_DOMAIN, i, 0.0, x, fail_info, fail_vals, pid, clock)
+        report_failure(FAIL_DOMAIN, i, 0.0, x, w, fail_info, fail_vals, pid, clock)
     keys[i] = w * p.ncells + cz * p.ncx + cx
     perm[i] = i
 

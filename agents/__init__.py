@@ -1,4 +1,6 @@
-"""Controllers that drive the environment: fixed-damping PTO baselines and SB3 training (to come).
+"""Controllers that drive the OWSC envs (owsc_env) and the tools around them.
 
-Install with the ``[rl]`` extra (torch 2.13.0 CPU build, stable-baselines3) when these arrive.
+- ``agents.policies.ConstantDamping``: the paper's fixed linear PTO as a policy;
+- ``agents.evaluate``: ``owsc evaluate`` (a policy through ``env.step``; time series, summary, figure);
+- ``agents.sb3_vec_env.OWSCSB3VecEnv``: OWSCVectorEnv as a stable-baselines3 VecEnv (needs the ``[rl]`` extra).
 """

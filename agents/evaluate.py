@@ -1,0 +1,186 @@
+"""``owsc evaluate``: run a fixed policy through the OWSC env and write what it absorbed.
+
+    owsc evaluate CONFIG --policy constant --damping NU [--set K=V ...] [--episode-s S]
+                  [--control-interval-s S] [--episodes N] [--warmup-s S] [--warm-phases K] [--device cpu|cuda] [--out DIR] [--seed N]
+
+Every step goes through ``env.step`` (the same path an agent takes). Writes into --out:
+``timeseries.csv`` (one row per control step: episode, episode time, action, damping, flap angle and
+rate at the step's end, mean PTO power over the step per flap, reward), ``summary.json`` (per episode
+and over all: mean power per flap over the whole wave periods that end the episode, capture factor,
+absorbed energy, steps, wall time, the resolved config and the env arguments) and, with matplotlib,
+``episode.png``. Exit codes: 0 done, 1 an episode diverged, 2 bad input (the message names the argument).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+POLICIES = ("constant",)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="owsc evaluate", description=__doc__.split("\n\n")[0])
+    p.add_argument("config", help="a flap scene (case: waves, flaps.count >= 1)")
+    p.add_argument("--policy", choices=POLICIES, default="constant", help="fixed policy (default constant)")
+    p.add_argument("--damping", type=float, required=True, help="PTO damping NU of every flap (N m s/rad per m)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="config override, as for owsc run")
+    p.add_argument("--episode-s", type=float, default=20.0, help="episode length (s of simulated time, default 20)")
+    p.add_argument("--control-interval-s", type=float, default=0.1, help="control interval (s, default 0.1)")
+    p.add_argument("--episodes", type=int, default=1, help="episodes to run (default 1)")
+    p.add_argument("--warmup-s", type=float, default=None,
+                   help="warm-up before the first phase (s; default ramp + travel to the last flap + 2 periods)")
+    p.add_argument("--warm-phases", type=int, default=8, help="warm-start phases over one period (default 8)")
+    p.add_argument("--cache-dir", default=None, help="warm-start cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
+    p.add_argument("--device", choices=("cpu", "cuda"), default=None, help="default: CUDA when present")
+    p.add_argument("--out", default=None, help="new or empty folder (default runs/evaluate/<config>/<timestamp>)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first reset (default 0)")
+    return p
+
+
+def _check(args, parser) -> None:
+    for name in ("damping", "episode_s", "control_interval_s", "warmup_s"):
+        v = getattr(args, name)
+        if v is None:
+            continue
+        if not math.isfinite(v) or v < 0 or (v == 0 and name != "damping"):
+            parser.error(f"argument --{name.replace('_', '-')}: must be finite and {'>= 0' if name == 'damping' else '> 0'}, got {v}")
+    if args.control_interval_s > args.episode_s:
+        parser.error(f"argument --control-interval-s: {args.control_interval_s} s exceeds --episode-s {args.episode_s} s")
+    for name in ("episodes", "warm_phases"):
+        if getattr(args, name) < 1:
+            parser.error(f"argument --{name.replace('_', '-')}: must be >= 1, got {getattr(args, name)}")
+
+
+def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) -> tuple[np.ndarray, list[float]]:
+    """Mean power per flap (W/m) over the whole periods that end at the last sample, and that window (s).
+    ``t_s`` starts at 0 with ``energy_j`` (samples, flaps) the energy absorbed since then."""
+    from solver.flap_power import window_mean_power
+
+    n = math.floor(t_s[-1] / period_s + 1e-9)
+    if n < 1:
+        return np.full(energy_j.shape[1], np.nan), []
+    t0 = t_s[-1] - n * period_s
+    return window_mean_power(t_s, energy_j, t0, t_s[-1]), [float(t0), float(t_s[-1])]
+
+
+def run_episode(env, policy, seed: int | None, episode: int) -> tuple[list[dict], dict]:
+    """One episode through ``env.step``: its time-series rows and its summary."""
+    u = env.unwrapped
+    obs, info = env.reset(seed=seed)
+    phase = info["warm_phase"]
+    n = u.action_space.shape[0]
+    rows = []
+    t, energy = [0.0], [np.zeros(n)]
+    reward_sum, steps, solver_steps, diverged, divergence = 0.0, 0, 0, False, ""
+    wall0 = time.perf_counter()
+    truncated = terminated = False
+    while not (truncated or terminated):
+        action = policy(obs)
+        obs, reward, terminated, truncated, info = env.step(action)
+        fs = u.sim.flap_state()
+        steps += 1
+        solver_steps += info["solver_steps"]
+        reward_sum += reward
+        t.append(info["episode_time_s"])
+        energy.append(energy[-1] + info["energy_j"])
+        row = {"episode": episode, "t_s": info["episode_time_s"]}
+        for f in range(n):
+            row.update({f"action_{f}": float(action[f]), f"damping_{f}": float(info["damping"][f]),
+                        f"angle_{f}_rad": float(fs["angle_rad"][0, f]), f"rate_{f}_rad_s": float(fs["omega_rad_s"][0, f]),
+                        f"power_{f}_w": float(info["power_w"][f]), f"energy_{f}_j": float(energy[-1][f])})
+        row["reward"] = reward
+        rows.append(row)
+        if info["diverged"]:
+            diverged, divergence = True, info["divergence"]
+    wall = time.perf_counter() - wall0
+    t_arr, e_arr = np.array(t), np.array(energy)
+    power, window = period_window_power(t_arr, e_arr, u.tanks.scene.period_s)
+    flux = u.tanks.flux_w_m
+    summary = {"episode": episode, "warm_phase": phase, "steps": steps, "solver_steps": solver_steps,
+               "episode_s": float(t_arr[-1]), "energy_j": e_arr[-1].tolist(), "power_window_s": window,
+               "mean_power_w": power.tolist(), "capture_factor": float(np.sum(power) / flux) if window else None,
+               "capture_factor_episode": reward_sum * u.tanks.control_interval_s / t_arr[-1],
+               "wall_time_s": wall, "diverged": diverged, "divergence": divergence}
+    return rows, summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    _check(args, parser)
+
+    import gymnasium as gym
+
+    import owsc_env  # noqa: F401  (registers the env)
+    from solver import output
+    from solver.errors import ConfigError
+
+    from .policies import ConstantDamping
+
+    import warp as wp
+
+    wp.config.quiet = True
+    # A constant policy is exact in any range that holds it: a linear map over [1, 100] widened to NU.
+    nu_min, nu_max = min(1.0, args.damping), max(100.0, args.damping)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            env = gym.make("owsc_env/OWSC-v0", config=args.config, overrides=args.overrides,
+                           control_interval_s=args.control_interval_s, episode_s=args.episode_s, nu_min=nu_min,
+                           nu_max=nu_max, damping_map="linear", warm_phases=args.warm_phases, warmup_s=args.warmup_s, cache_dir=args.cache_dir, device=args.device)
+    except ConfigError as e:
+        parser.error(str(e))
+    except ValueError as e:
+        parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
+    notes = [str(w.message) for w in caught]
+    for note in notes:
+        print(f"warning: {note}", file=sys.stderr)
+    policy = ConstantDamping(args.damping, env)
+    u = env.unwrapped
+    out = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/evaluate")
+
+    rows, episodes = [], []
+    for k in range(args.episodes):
+        r, s = run_episode(env, policy, args.seed if k == 0 else None, k)
+        rows += r
+        episodes.append(s)
+    output.write_csv(out / "timeseries.csv", rows)
+    cf = [e["capture_factor"] for e in episodes if e["capture_factor"] is not None]
+    summary = {"policy": args.policy, "damping": args.damping, "episodes": episodes,
+               "mean_power_w": np.mean([e["mean_power_w"] for e in episodes], axis=0).tolist(),
+               "capture_factor": float(np.mean(cf)) if cf else None,
+               "incident_energy_flux_w_m": u.tanks.flux_w_m, "wave_period_s": u.tanks.scene.period_s,
+               "clean_window_s": u.clean_window_s, "warnings": notes,
+               "env": {"control_interval_s": args.control_interval_s, "episode_s": args.episode_s,
+                       "nu_min": nu_min, "nu_max": nu_max, "damping_map": "linear", "warm_phases": args.warm_phases,
+                       "warmup_s": u.tanks.warmup_s, "seed": args.seed, "device": u.sim.device_name},
+               "power_note": "mean over the whole wave periods ending at the episode's end, from the PTO energy counter",
+               "config": u.sim.config.to_dict()}
+    output.write_json(out / "summary.json", summary)
+    try:
+        from .episode_plot import plot_episode
+    except ImportError:  # matplotlib missing: the figure is optional
+        plot_episode = None
+    if plot_episode is not None:
+        output.write_png(out / "episode.png", plot_episode(rows, u.action_space.shape[0]))
+
+    print(f"{'episode':>7} {'phase':>5} {'steps':>5} {'P_mean W/m':>24} {'CF':>7} {'wall s':>7}")
+    for e in episodes:
+        p = " ".join(f"{v:.4g}" for v in e["mean_power_w"])
+        cf_text = f"{e['capture_factor']:.4f}" if e["capture_factor"] is not None else "-"
+        print(f"{e['episode']:>7} {e['warm_phase']:>5} {e['steps']:>5} {p:>24} {cf_text:>7} {e['wall_time_s']:>7.2f}"
+              + ("  DIVERGED" if e["diverged"] else ""))
+    print(f"wrote {out}")
+    return 1 if any(e["diverged"] for e in episodes) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

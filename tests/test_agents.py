@@ -1,0 +1,154 @@
+"""agents/: the constant-damping policy, owsc evaluate, the SB3 VecEnv adapter and a PPO smoke test (CPU, tiny scene)."""
+
+import csv
+import json
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import owsc_env
+from agents.evaluate import main as evaluate_main
+from agents.policies import ConstantDamping
+from solver.simulator import Simulator
+
+TINY = "configs/tiny/single_flap.yaml"
+FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,
+            nu_min=0.1, nu_max=10.0, device="cpu")
+needs_tanks = pytest.mark.skipif(not hasattr(Simulator, "restore_tank"), reason="needs per-tank clocks")
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("owsc_cache")
+
+
+def quiet(make, *args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the clean-window warning (tests/test_env.py)
+        return make(*args, **kw)
+
+
+def test_constant_damping_drives_both_envs(cache):
+    env = quiet(gym.make, "owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **FAST)
+    policy = ConstantDamping(2.0, env)
+    obs, _ = env.reset(seed=0)
+    _, _, _, _, info = env.step(policy(obs))
+    assert info["damping"] == pytest.approx([2.0], rel=1e-6)
+    venv = quiet(owsc_env.OWSCVectorEnv, TINY, num_envs=1, cache_dir=cache, **FAST)
+    obs, _ = venv.reset(seed=0)
+    assert ConstantDamping(2.0, venv)(obs).shape == (1, 1)
+    with pytest.raises(ValueError, match="range"):
+        ConstantDamping(50.0, env)
+
+
+def run_evaluate(tmp_path, cache, *extra):
+    return evaluate_main([TINY, "--policy", "constant", "--damping", "0.5", "--episode-s", "0.1",
+                          "--control-interval-s", "0.025", "--warm-phases", "2", "--warmup-s", "0.2", "--set", "run.block_steps=8",
+                          "--device", "cpu", "--cache-dir", str(cache), "--out", str(tmp_path / "eval"), *extra])
+
+
+def test_evaluate_writes_timeseries_and_summary(tmp_path, cache, capsys):
+    assert run_evaluate(tmp_path, cache, "--episodes", "2") == 0
+    out = tmp_path / "eval"
+    with open(out / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    summary = json.loads((out / "summary.json").read_text())
+    assert len(rows) == 8 and {r["episode"] for r in rows} == {"0", "1"}
+    assert {"t_s", "action_0", "damping_0", "angle_0_rad", "rate_0_rad_s", "power_0_w", "reward"} <= set(rows[0])
+    assert all(float(r["damping_0"]) == pytest.approx(0.5, rel=1e-6) for r in rows)
+    for ep in summary["episodes"]:
+        ep_rows = [r for r in rows if int(r["episode"]) == ep["episode"]]
+        assert ep["steps"] == 4 and not ep["diverged"]
+        energy = sum(float(r["power_0_w"]) * 0.025 for r in ep_rows)
+        assert ep["energy_j"][0] == pytest.approx(energy, rel=1e-9)
+        assert ep["capture_factor_episode"] == pytest.approx(
+            sum(float(r["reward"]) for r in ep_rows) / 4, rel=1e-12)
+        assert ep["capture_factor"] is None and ep["power_window_s"] == []  # 0.1 s holds no whole 0.8 s period
+    assert summary["config"]["flaps"]["count"] == 1 and summary["env"]["episode_s"] == 0.1
+    assert "P_mean" in capsys.readouterr().out
+
+
+def test_evaluate_power_over_whole_periods(tmp_path, cache):
+    assert evaluate_main([TINY, "--damping", "0.5", "--episode-s", "0.8", "--control-interval-s", "0.1",
+                          "--warm-phases", "2", "--warmup-s", "0.2", "--set", "run.block_steps=8", "--device", "cpu",
+                          "--cache-dir", str(cache), "--out", str(tmp_path / "eval")]) == 0
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())
+    ep = summary["episodes"][0]
+    assert ep["power_window_s"] == pytest.approx([0.0, 0.8])  # one whole period, from the warm start
+    with open(tmp_path / "eval" / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert ep["mean_power_w"][0] == pytest.approx(float(rows[-1]["energy_0_j"]) / 0.8, rel=1e-9)
+    assert ep["capture_factor"] == pytest.approx(ep["mean_power_w"][0] / summary["incident_energy_flux_w_m"])
+
+
+@pytest.mark.parametrize("argv, name", [
+    (["--damping", "nan"], "--damping"),
+    (["--damping", "-1"], "--damping"),
+    (["--damping", "1", "--episode-s", "0"], "--episode-s"),
+    (["--damping", "1", "--control-interval-s", "2", "--episode-s", "1"], "--control-interval-s"),
+    (["--damping", "1", "--episodes", "0"], "--episodes"),
+    (["--damping", "1", "--warmup-s", "-2"], "--warmup-s"),
+    (["--damping", "1", "--policy", "ppo"], "--policy"),
+    (["--damping", "1", "--set", "sph.bogus=1"], "sph.bogus"),
+])
+def test_evaluate_bad_input_exits_2_naming_the_argument(argv, name, capsys):
+    with pytest.raises(SystemExit) as e:
+        evaluate_main([TINY, "--device", "cpu", *argv])
+    assert e.value.code == 2 and name in capsys.readouterr().err
+
+
+def test_evaluate_config_without_flaps_exits_2(capsys, tmp_path):
+    with pytest.raises(SystemExit) as e:
+        evaluate_main(["configs/validation/dam_break.yaml", "--damping", "1", "--device", "cpu",
+                       "--out", str(tmp_path / "x")])
+    assert e.value.code == 2 and "config" in capsys.readouterr().err
+
+
+def sb3_vec(cache, num_envs, **kw):
+    from agents.sb3_vec_env import OWSCSB3VecEnv
+
+    return OWSCSB3VecEnv(quiet(owsc_env.OWSCVectorEnv, TINY, num_envs=num_envs, cache_dir=cache, **{**FAST, **kw}))
+
+
+def test_sb3_adapter_same_step_reset(cache):
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.vec_env import VecCheckNan
+
+    vec = VecCheckNan(sb3_vec(cache, 1), raise_exception=True)
+    vec.seed(3)
+    obs = vec.reset()
+    assert obs.shape == (1,) + vec.observation_space.shape
+    for k in range(3):
+        obs, rewards, dones, infos = vec.step(np.zeros((1, 1), np.float32))
+        assert rewards.dtype == np.float32 and dones[0] == (k == 2)
+    info = infos[0]
+    assert info["TimeLimit.truncated"] and info["episode_time_s"] == pytest.approx(0.075, abs=1e-12)
+    assert info["terminal_observation"].shape == obs[0].shape
+    assert not np.array_equal(info["terminal_observation"], obs[0])
+    assert vec.venv.reset_infos[0]["warm_phase"] in (0, 1)
+    assert vec.get_attr("num_envs") == [1]
+
+
+def test_ppo_learns_a_few_steps(cache):
+    pytest.importorskip("torch")
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+
+    vec = sb3_vec(cache, 1, control_interval_s=0.01, episode_s=0.1)  # short steps: 64 of them in seconds
+    model = PPO("MlpPolicy", vec, n_steps=32, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(64)
+    assert model.num_timesteps >= 64
+
+
+@needs_tanks
+def test_ppo_on_a_batch_of_tanks(cache):
+    pytest.importorskip("torch")
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+
+    vec = sb3_vec(cache, 2, control_interval_s=0.01, episode_s=0.1)
+    model = PPO("MlpPolicy", vec, n_steps=32, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(64)
+    assert model.num_timesteps >= 64

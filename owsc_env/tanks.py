@@ -12,10 +12,10 @@ import numpy as np
 import warp as wp
 
 from solver import load_config
-from solver.simulator import Simulator
+from solver.simulator import PTO_DAMPING_MAX, Simulator
 from solver.wave_gauges import WaveGauges
 
-from . import solver_api, warm_start
+from . import warm_start
 from .action import DampingMap, check_action
 from .observation import ObservationLayout
 
@@ -54,6 +54,8 @@ class TankBatch:
         # Whole control intervals; a remainder of episode_s adds one more interval.
         self.max_steps = math.ceil(self.episode_s / self.control_interval_s - 1e-9)
         self.damping_map = DampingMap(float(nu_min), float(nu_max), damping_map)
+        if self.damping_map.nu_max > PTO_DAMPING_MAX:
+            raise ValueError(f"nu_max must not exceed the solver's {PTO_DAMPING_MAX:g} N m s/rad per m, got {nu_max!r}")
 
         cfg = load_flap_config(config, overrides, tanks)
         dev = wp.get_device(device)
@@ -80,7 +82,7 @@ class TankBatch:
         cache = Path(cache_dir) if cache_dir is not None else warm_start.default_cache_dir()
         self.warm = warm_start.load_or_make(self.sim.config, "cuda" if dev.is_cuda else "cpu", int(warm_phases),
                                             self.warmup_s, cache, one_tank_simulator)
-        self._snapshots = [solver_api.device_snapshot(self.sim, s) for s in self.warm.snapshots]
+        self._snapshots = [self.sim.tank_snapshot_from_numpy(s) for s in self.warm.snapshots]  # on the device
         if self.episode_s > self.clean_window_s and (self.warm.key, self.episode_s) not in _WARNED:
             _WARNED.add((self.warm.key, self.episode_s))
             warnings.warn(f"episode_s = {self.episode_s:g} s exceeds the clean window of {self.clean_window_s:.3g} s: "
@@ -99,22 +101,22 @@ class TankBatch:
     def _observe(self) -> np.ndarray:
         fs = self.sim.flap_state()
         eta = self.gauges.read()["volume_m"]
-        t = solver_api.tank_times_s(self.sim)
+        t = self.sim.tank_times_s()
         phase = self.scene.paddle_omegas_rad_s[0] * t + self.scene.paddle_phases_rad[0]
         return self.obs_layout.build(fs["angle_rad"], fs["omega_rad_s"], eta, self.action, phase)
 
     def episode_time_s(self) -> np.ndarray:
         """Time of each tank since its warm start (s)."""
-        return solver_api.tank_times_s(self.sim) - self.start_time_s
+        return self.sim.tank_times_s() - self.start_time_s
 
     # ------------------------------------------------------------------ reset
     def reset_tanks(self, tanks, phases) -> list[dict]:
         """Restores warm-start phase ``phases[i]`` into tank ``tanks[i]``; their observations go to ``self.obs``."""
         tanks = np.asarray(tanks, int)
         for tank, k in zip(tanks, phases):
-            solver_api.restore_tank(self.sim, int(tank), self._snapshots[int(k)])
+            self.sim.restore_tank(int(tank), self._snapshots[int(k)])
         fs = self.sim.flap_state()
-        times = solver_api.tank_times_s(self.sim)
+        times = self.sim.tank_times_s()
         self.start_time_s[tanks] = times[tanks]
         self.steps_done[tanks] = 0
         self.failed[tanks] = False
@@ -138,10 +140,12 @@ class TankBatch:
         self.action[live] = a[live]
         self.sim.set_pto_damping(nu)
         e0 = self.sim.flap_state()["energy_j"]
-        steps0 = solver_api.tank_steps(self.sim)
+        steps0 = self.sim.tank_steps()
         ends = self.start_time_s + (self.steps_done + 1) * self.control_interval_s
-        ends[~live] = solver_api.tank_times_s(self.sim)[~live]  # a failed tank waits for its reset
-        failures = solver_api.advance(self.sim, ends)
+        ends[~live] = self.sim.tank_times_s()[~live]  # a failed tank waits for its reset
+        failed = self.sim.advance_to(ends, raise_on_divergence=False)
+        errors = self.sim.failures() if failed else {}
+        failures = {w: errors[w] for w in failed if live[w]}  # a tank that failed earlier is frozen: not news
         fs = self.sim.flap_state()
         obs = self._observe()
         energy = fs["energy_j"] - e0
@@ -162,8 +166,8 @@ class TankBatch:
         reward = energy.sum(axis=1) / (self.flux_w_m * self.control_interval_s)
         self.steps_done[live] += 1
         truncated = (self.steps_done >= self.max_steps) | self.failed
-        steps = solver_api.tank_steps(self.sim) - steps0
-        times = solver_api.tank_times_s(self.sim)
+        steps = self.sim.tank_steps() - steps0
+        times = self.sim.tank_times_s()
         infos = [{"power_w": energy[t] / self.control_interval_s, "energy_j": energy[t].copy(),
                   "incident_flux_w_m": self.flux_w_m, "time_s": float(times[t]),
                   "episode_time_s": float(times[t] - self.start_time_s[t]), "damping": nu[t].copy(),

@@ -18,9 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import solver_api
-
-FORMAT = "owsc_env.warm_start/1"  # bump when the snapshot layout changes
+FORMAT = "owsc_env.warm_start/2"  # bump when the snapshot layout changes
 _MEMORY: dict[str, "WarmStart"] = {}
 
 
@@ -58,7 +56,7 @@ def cache_key(resolved_config, device_kind: str, phases: int, warm_time_s: float
 
 @dataclass
 class WarmStart:
-    """Snapshots of one tank (host arrays, see solver_api.save_tank) at ``times_s``."""
+    """Snapshots of one tank at ``times_s``: host arrays of ``TankSnapshot.to_numpy()``."""
 
     key: str
     times_s: np.ndarray
@@ -108,7 +106,7 @@ def load_or_make(resolved_config, device_kind: str, phases: int, warm_time_s: fl
         snaps = []
         for t in times:
             sim.advance_to(float(t))
-            snaps.append(solver_api.save_tank(sim, 0))
+            snaps.append(sim.save_tank(0).to_numpy())
         warm = WarmStart(key, times, snaps)
         _write(path, warm)
     _MEMORY[key] = warm

@@ -10,7 +10,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import owsc_env
-from owsc_env import solver_api, warm_start
+from owsc_env import warm_start
 from solver.errors import ConfigError
 
 TINY = "configs/tiny/single_flap.yaml"
@@ -171,12 +171,12 @@ def test_linear_map_and_wave_phase_observation(cache):
 def test_divergence_truncates_with_finite_observation(cache):
     env = make(cache).unwrapped
     obs0, _ = env.reset(seed=0)
-    snap = solver_api.save_tank(env.sim, 0)
-    snap["particles.vel"][10] = np.nan  # a broken tank state, as a blown-up step would leave
-    solver_api.restore_tank(env.sim, 0, solver_api.device_snapshot(env.sim, snap))
+    snap = env.sim.save_tank(0).to_numpy()
+    snap["particles.vel"][np.nonzero(snap["particles.kind"] == 0)[0][10]] = np.nan  # as a blown-up step would leave
+    env.sim.restore_tank(0, env.sim.tank_snapshot_from_numpy(snap))
     obs, reward, terminated, truncated, info = env.step(np.array([0.0]))
     assert truncated and not terminated and reward == 0.0
-    assert info["diverged"] and "non-finite" in info["divergence"]
+    assert info["diverged"] and info["divergence"].startswith("simulation diverged")
     assert np.all(np.isfinite(obs)) and np.array_equal(obs, obs0)
     assert np.all(np.isfinite(info["power_w"])) and np.all(np.isfinite(info["energy_j"]))
     obs, info = env.reset(seed=0)  # a reset brings the tank back

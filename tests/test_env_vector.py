@@ -9,7 +9,6 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import owsc_env
-from owsc_env import solver_api
 from solver.simulator import Simulator
 
 TINY = "configs/tiny/single_flap.yaml"
@@ -113,12 +112,10 @@ def test_tank_in_a_batch_equals_the_tank_alone(cache):
 
 
 def corrupt(sim, tank: int):
-    """Puts a NaN velocity into one particle of ``tank``: the state a blown-up step leaves."""
-    snap = solver_api.save_tank(sim, tank)
-    key = next(k for k in snap if k.split(".")[-1] == "vel")
-    snap[key] = snap[key].copy()
-    snap[key][7] = np.nan
-    solver_api.restore_tank(sim, tank, solver_api.device_snapshot(sim, snap))
+    """Puts a NaN velocity into one fluid particle of ``tank``: the state a blown-up step leaves."""
+    snap = sim.save_tank(tank).to_numpy()
+    snap["particles.vel"][np.nonzero(snap["particles.kind"] == 0)[0][7]] = np.nan  # a fluid particle
+    sim.restore_tank(tank, sim.tank_snapshot_from_numpy(snap))
 
 
 @needs_tanks
@@ -135,7 +132,7 @@ def test_one_diverging_tank_leaves_the_others_bit_equal(cache):
     (clean, parts_clean), (broken, parts_broken) = runs
     obs, rew, term, trunc, infos = broken[0]
     assert trunc[1] and not trunc[[0, 2, 3]].any() and rew[1] == 0.0
-    assert infos["final_info"]["diverged"][1] and "non-finite" in infos["final_info"]["divergence"][1]
+    assert infos["final_info"]["diverged"][1] and infos["final_info"]["divergence"][1].startswith("simulation diverged")
     assert np.all(np.isfinite(infos["final_obs"][1])) and np.all(np.isfinite(obs))
     for (o_c, r_c, *_), (o_b, r_b, *_) in zip(clean, broken):
         np.testing.assert_array_equal(o_c[[0, 2, 3]], o_b[[0, 2, 3]])

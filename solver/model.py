@@ -15,7 +15,7 @@ import warp as wp
 
 from .config import Config
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
-from .scene import KIND_FLUID, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
+from .scene import KIND_FLUID, KIND_HINGED, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
 
 DDT_KINDS = {"none": DDT_NONE, "renormalized": DDT_RENORMALIZED, "fourtakas": DDT_FOURTAKAS, "molteni": DDT_MOLTENI}
 MAX_HARMONICS = 4
@@ -51,6 +51,7 @@ class Model:
     body_mass: wp.array  # kg per m
     body_cg: wp.array  # vec2, centre of mass in the body frame (across, above the hinge), m
     body_angle_limit: wp.array  # rad, 0 = no end stops
+    body_particles: wp.array  # vec2i per body: [first, last + 1) particle ids of its hinged particles (0, 0: none)
     flap_bodies: tuple  # body indices (within a tank) of the flaps, in order from the paddle
 
     @property
@@ -226,6 +227,18 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
             phs[w * nb + b, :k] = body.phases_rad
             ramp[w * nb + b] = body.ramp_s
 
+    # A hinged body's particles are one contiguous block of ids (solver.scene lays each flap out at once);
+    # tank w's copy of it is offset by w n_per_tank.
+    one_tank = np.zeros((nb, 2), np.int64)
+    for b in range(nb):
+        ids = np.nonzero((lay.body_of == b) & (lay.kind == KIND_HINGED))[0]
+        if len(ids):
+            if ids[-1] - ids[0] + 1 != len(ids):
+                raise ValueError(f"the particles of body {b} are not one block of ids")
+            one_tank[b] = (ids[0], ids[-1] + 1)
+    offsets = np.repeat(np.arange(n_tanks, dtype=np.int64) * npt, nb)[:, None]  # an empty range stays empty
+    body_particles = (np.tile(one_tank, (n_tanks, 1)) + offsets).astype(np.int32)
+
     dev = device
     nbt = max(nb * n_tanks, 1)  # keep arrays non-empty so kernels always have something to bind
 
@@ -243,6 +256,7 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
         body_pivot=wp.array(pad(pivots, (2,)), wp.vec2d, device=dev), bodies_per_tank=nb,
         body_inertia=wp.array(pad(inertia), float, device=dev), body_mass=wp.array(pad(bmass), float, device=dev),
         body_cg=wp.array(pad(cg, (2,)), wp.vec2, device=dev), body_angle_limit=wp.array(pad(limit), float, device=dev),
+        body_particles=wp.array(pad(body_particles, (2,)), wp.vec2i, device=dev),
         flap_bodies=tuple(i for i, b in enumerate(lay.bodies) if b.motion_kind == MOTION_HINGED),
     )
     n = model.n

@@ -45,6 +45,7 @@ class Workspace:
     fail_vals: wp.array  # float64 (tanks, 4): [x, z, value, t]
     block: wp.array  # int32 [steps taken in the current block]
     running: wp.array  # int32 [1 while a healthy tank is short of its end time and the block has steps left]
+    torque_terms: wp.array  # float per particle id: each hinged particle's share of its body's fluid torque
     torque: wp.array  # float per body: fluid torque about the hinge, summed by the current stage
     key_bits: int
 
@@ -66,7 +67,7 @@ class Workspace:
             fail_info=wp.zeros((model.n_tanks, 4), wp.int32, device=dev),
             fail_vals=wp.zeros((model.n_tanks, 4), wp.float64, device=dev),
             block=wp.zeros(1, wp.int32, device=dev), running=wp.zeros(1, wp.int32, device=dev),
-            torque=wp.zeros(max(model.n_bodies, 1), float, device=dev),
+            torque_terms=wp.zeros(n, float, device=dev), torque=wp.zeros(max(model.n_bodies, 1), float, device=dev),
             key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))))
 
 
@@ -117,9 +118,10 @@ def hinged_bodies(model: Model, state: State, control: Control, ws: Workspace, a
     """Fluid torque on each hinged body from the last force pass, then its hinge equation (one stage)."""
     if not model.flap_bodies:
         return
-    ws.torque.zero_()
-    wp.launch(kb.hinge_torque, model.n, inputs=[a.kind, a.pid, model.body_of, a.pos, ws.accel, a.mass,
-                                                 model.ref_pos, model.body_pivot, ws.torque], device=model.device)
+    wp.launch(kb.hinge_torque_terms, model.n, inputs=[a.kind, a.pid, model.body_of, a.pos, ws.accel, a.mass,
+                                                       model.ref_pos, model.body_pivot, ws.torque_terms], device=model.device)
+    wp.launch(kb.sum_body_torque, model.n_bodies, inputs=[model.body_particles, ws.torque_terms, ws.torque],
+              device=model.device)
     wp.launch(kb.hinge_update, model.n_bodies,
               inputs=[model.params, state.clock, model.bodies_per_tank, stage, control.motion_kind, model.body_inertia, model.body_mass,
                       model.body_cg, model.body_angle_limit, control.pto_damping, ws.torque, state.body_angle,

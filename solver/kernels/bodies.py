@@ -15,28 +15,42 @@ STAGE_PREDICT, STAGE_CORRECT, STAGE_EULER = 0, 1, 2
 
 
 @wp.kernel
-def hinge_torque(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
-                 pos: wp.array(dtype=wp.vec2d), accel: wp.array(dtype=wp.vec2), mass: wp.array(dtype=float),
-                 ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d), torque: wp.array(dtype=float)):
-    """torque[b] += (r x m a) about the hinge, in the angle's sense (r_z F_x - r_x F_z), N m per m.
+def hinge_torque_terms(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
+                       pos: wp.array(dtype=wp.vec2d), accel: wp.array(dtype=wp.vec2), mass: wp.array(dtype=float),
+                       ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
+                       terms: wp.array(dtype=float)):
+    """terms[particle id] = (r x m a) about the hinge, in the angle's sense (r_z F_x - r_x F_z), N m per m.
 
+    Written by particle id, not summed here: :func:`sum_body_torque` adds them in a fixed order, so
+    the torque (and every later step) is the same bit for bit from run to run, on a GPU too.
     Particles below the hinge in the body frame are the hinge seal (solver.flaps): a disc round the
     hinge inside the base, on which pressure acts through the hinge. The kernel's forces on them are
-    not radial (they come from fluid beside the base, within the kernel's reach), so they are left out.
+    not radial (they come from fluid beside the base, within the kernel's reach), so their term stays 0.
     """
     i = wp.tid()
     if kind[i] != HINGED:
         return
     q = pid[i]
-    b = body_of[q]
-    piv = body_pivot[b]
+    piv = body_pivot[body_of[q]]
     if ref_pos[q][1] < piv[1]:
         return
     x = pos[i]
     rx = float(x[0] - piv[0])
     rz = float(x[1] - piv[1])
     f = accel[i] * mass[i]
-    wp.atomic_add(torque, b, rz * f[0] - rx * f[1])
+    terms[q] = rz * f[0] - rx * f[1]
+
+
+@wp.kernel
+def sum_body_torque(body_particles: wp.array(dtype=wp.vec2i), terms: wp.array(dtype=float),
+                    torque: wp.array(dtype=float)):
+    """torque[b] = sum of the terms of body b's particles in id order (float64 accumulation)."""
+    b = wp.tid()
+    r = body_particles[b]
+    s = wp.float64(0.0)
+    for q in range(r[0], r[1]):
+        s += wp.float64(terms[q])
+    torque[b] = float(s)
 
 
 @wp.func

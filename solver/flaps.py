@@ -92,6 +92,11 @@ def half_width(f: FlapsConfig) -> float:
     return (f.ellipse_axis_m if f.shape == "elliptical" else f.thickness_m) / 2
 
 
+def footprint_half_width(f: FlapsConfig) -> float:
+    """Half the width (m) the upright flap takes on the bed: its moving part or its base of width R."""
+    return max(half_width(f), f.thickness_m / 2)
+
+
 def to_body_frame(x: np.ndarray, pivot, angle: float) -> np.ndarray:
     """Body-frame offsets (across, above the pivot) of world points, for a body turned by angle."""
     rx, rz = x[:, 0] - pivot[0], x[:, 1] - pivot[1]
@@ -136,7 +141,7 @@ def flap_particles(f: FlapsConfig, hinge_x_m: float, x_lattice0: float, dp: floa
     to the hinge; the moving part is the section above it and, with the hinge seal, the half-disc of
     the column below the hinge (``hinge_seal_radius_m``). ``top_m`` bounds the search in z.
     """
-    w = max(half_width(f), f.thickness_m / 2) + dp
+    w = footprint_half_width(f) + dp
     i_lo = int(math.floor((hinge_x_m - w - x_lattice0) / dp))
     i_hi = int(math.ceil((hinge_x_m + w - x_lattice0) / dp))
     xs = x_lattice0 + (np.arange(i_lo, i_hi + 1) + 0.5) * dp
@@ -163,7 +168,7 @@ def hydrostatics(f: FlapsConfig, depth_m: float, dp_sample: float = 1e-3) -> dic
     stiffness C = rho g A_sub s_b - m g s_cg (N m/rad per m, rho = 1000, g = 9.81) of an upright flap."""
     props = properties(f)
     L, hb = f.length_m, f.hinge_height_m
-    w = max(half_width(f), f.thickness_m / 2)
+    w = footprint_half_width(f)
     xs = np.arange(-w, w, dp_sample) + dp_sample / 2
     ss = np.arange(0, L, dp_sample) + dp_sample / 2
     X, S = np.meshgrid(xs, ss, indexing="ij")

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Config
+from .errors import ConfigError
 
 KIND_FLUID, KIND_WALL, KIND_MOVING, KIND_HINGED = 0, 1, 2, 3
 MOTION_PISTON, MOTION_FLAP, MOTION_HINGED = 1, 2, 3
@@ -84,6 +85,50 @@ def _lattice(nx: int, nz: int, x_start: float, z_start: float, dp: float) -> np.
     return np.column_stack([x_start + (ix.ravel() + 0.5) * dp, z_start + (iz.ravel() + 0.5) * dp])
 
 
+def paddle_excursion_m(cfg: Config, wave_scene=None) -> float:
+    """How far (m) the paddle face reaches into the tank beyond its rest position, at its largest stroke."""
+    pd = cfg.paddle
+    if pd.kind == "none":
+        return 0.0
+    amps = list(wave_scene.paddle_amplitudes) if wave_scene is not None else [pd.amplitude]
+    if pd.kind == "piston":
+        return sum(abs(a) for a in amps)
+    return (cfg.tank.height_m - pd.hinge_z_m) * math.sin(min(sum(abs(a) for a in amps), math.pi / 2))
+
+
+def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
+    """Hinge x of each flap (m, world frame) on a lattice line, so that its particles sit symmetrically.
+
+    Raises ConfigError naming ``flaps.x_m`` (for flaps the waves case places: the field that placed
+    them) where a flap's footprint reaches the paddle's stroke or the far wall, or comes closer to a
+    neighbour's than 2 dp (a column of water between them; closer, the bodies and particles overlap).
+    """
+    from . import flaps
+
+    t, dp, f = cfg.tank, cfg.sph.dp, cfg.flaps
+    x0, length = t.x0_m, round(t.length_m / dp) * dp
+    given = f.x_m is not None
+    wanted = flaps.hinge_positions_m(cfg, wave_scene)
+    snapped = [round(x / dp) * dp for x in wanted]
+    half = flaps.footprint_half_width(f)
+    lo, hi = paddle_excursion_m(cfg, wave_scene) + half, length - half
+    for i, (xw, xs) in enumerate(zip(wanted, snapped)):
+        if not lo < xs < hi:
+            field = f"flaps.x_m[{i}]" if given else ("waves.structure_distance_wavelengths" if i == 0 else "flaps.spacing_wavelengths")
+            raise ConfigError(field, f"flap {i} at x = {xw:.3f} m does not fit in the {length:.3f} m tank: its "
+                                     f"{2 * half:.3f} m wide footprint needs {lo:.3f} m < x < {hi:.3f} m "
+                                     "(clear of the paddle's stroke and the far wall)")
+    order = sorted(range(len(snapped)), key=lambda i: snapped[i])
+    min_spacing = 2 * half + 2 * dp
+    for a, b in zip(order, order[1:]):
+        if snapped[b] - snapped[a] < min_spacing - 1e-9 * dp:
+            field = "flaps.x_m" if given else "flaps.spacing_wavelengths"
+            raise ConfigError(field, f"flaps {a} and {b} at x = {wanted[a]:.3f} m and {wanted[b]:.3f} m overlap: the "
+                                     f"minimum spacing is {min_spacing:.3f} m (the {2 * half:.3f} m footprint plus "
+                                     f"2 dp = {2 * dp:.3f} m of water between them)")
+    return [x0 + x for x in snapped]
+
+
 def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     """Particles of one tank; ``wave_scene`` (solver.wave_tank.WaveScene) sets paddle harmonics and damping."""
     t, dp = cfg.tank, cfg.sph.dp
@@ -104,7 +149,7 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     pd = cfg.paddle
     bodies: list[BodyLayout] = []
     left_kind = np.full(len(left), KIND_WALL, np.int32)
-    excursion = 0.0
+    excursion = paddle_excursion_m(cfg, wave_scene)
     if pd.kind != "none":
         amps, omegas = [pd.amplitude], [2.0 * math.pi / pd.period_s]
         phases = [pd.phase_rad]
@@ -114,11 +159,9 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
         if pd.kind == "piston":
             moving = np.ones(len(left), bool)
             bodies.append(BodyLayout(MOTION_PISTON, (x0, 0.0), amps, omegas, phases, pd.ramp_s))
-            excursion = sum(abs(a) for a in amps)
         else:
             moving = left[:, 1] >= pd.hinge_z_m
             bodies.append(BodyLayout(MOTION_FLAP, (x0, pd.hinge_z_m), amps, omegas, phases, pd.ramp_s))
-            excursion = (t.height_m - pd.hinge_z_m) * math.sin(min(sum(abs(a) for a in amps), math.pi / 2))
         left_kind[moving] = KIND_MOVING
 
     parts = [fluid, bed, left, right]
@@ -131,11 +174,8 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
 
         props = flaps.properties(cfg.flaps)
         taken = set()
-        for i, xh in enumerate(flaps.hinge_positions_m(cfg, wave_scene)):
-            hinge_x = x0 + round(xh / dp) * dp  # on a lattice line: the flap's particles sit symmetrically
+        for i, hinge_x in enumerate(flap_hinges_m(cfg, wave_scene)):
             base, moving = flaps.flap_particles(cfg.flaps, hinge_x, x0, dp, t.height_m)
-            if hinge_x - flaps.half_width(cfg.flaps) <= x0 + excursion or hinge_x + flaps.half_width(cfg.flaps) >= x_end:
-                raise ValueError(f"flap {i} at x = {xh:.3f} m does not fit in the tank")
             for pts in ((base, moving) if cfg.flaps.initial_angle_rad == 0.0 else (base,)):
                 taken.update(zip(np.rint((pts[:, 0] - x0) / dp - 0.5).astype(int), np.rint(pts[:, 1] / dp - 0.5).astype(int)))
             damping_value = cfg.pto.damping[i] if len(cfg.pto.damping) > 1 else cfg.pto.damping[0]

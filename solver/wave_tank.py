@@ -19,6 +19,8 @@ from .errors import ConfigError
 from .wavemaker_second_order import second_order_stroke
 
 EXPERIMENT_TANK_LENGTH_M = 16.7  # Wei et al. (2016) flume
+MIN_WAVELENGTH_DP = 10  # fewer particle spacings per wavelength resolve no wave
+MIN_HEIGHT_DP = 2  # below this a warning: the tiny smoke scene (configs/tiny) sits at 2
 
 
 @dataclass
@@ -66,28 +68,53 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
     k = float(wt.wavenumber(T, d, g))
     L = 2 * math.pi / k
     kd = k * d
-    validity = wt.check_validity(H, T, d, g, warn=False)
+    notes = []  # what the scene chose that the user should know; printed by `owsc run`, kept in the summary
 
     # Particle spacing: from H/dp if asked, never coarser than min_depth_over_dp layers of water.
-    dp = H / w.height_over_dp if w.height_over_dp else cfg.sph.dp
-    dp = min(dp, d / w.min_depth_over_dp)
+    dp_asked = H / w.height_over_dp if w.height_over_dp else cfg.sph.dp
+    dp = min(dp_asked, d / w.min_depth_over_dp)
+    if dp < dp_asked:
+        source = f"H / waves.height_over_dp = {dp_asked:.4g} m" if w.height_over_dp else f"sph.dp = {dp_asked:.4g} m"
+        notes.append(f"{source} would put fewer than waves.min_depth_over_dp = {w.min_depth_over_dp:g} particle rows "
+                     f"in the {d:g} m depth: the run uses dp = {dp:.4g} m")
+    if L < MIN_WAVELENGTH_DP * dp:  # checked before the transfer functions, which overflow at such kd
+        raise ConfigError("waves.period_s", f"T = {T:g} s gives a {L:.3g} m wavelength in {d:g} m of water, "
+                                            f"{L / dp:.2g} particle spacings (dp = {dp:.4g} m); a wave needs at least "
+                                            f"{MIN_WAVELENGTH_DP}")
+    validity = wt.check_validity(H, T, d, g, warn=False)
+    if H / dp < MIN_HEIGHT_DP:
+        notes.append(f"H/dp = {H / dp:.3g} < {MIN_HEIGHT_DP}: the wave height spans fewer than {MIN_HEIGHT_DP} particle "
+                     f"spacings (dp = {dp:.4g} m), too few to resolve it (the convergence series starts at H/dp 5)")
 
     x_struct = w.structure_distance_wavelengths * L
     damp_len = w.damping_length_wavelengths * L
+    gap = w.structure_to_damping_wavelengths * L
     f = cfg.flaps
     flap_span = (f.count - 1) * f.spacing_wavelengths * L if f.count > 1 and f.x_m is None else 0.0
     if f.count and f.x_m is not None:
         flap_span = max(f.x_m) - x_struct
-    sized_length = x_struct + flap_span + w.structure_to_damping_wavelengths * L + damp_len
+    sized_length = x_struct + flap_span + gap + damp_len
     if w.sizing == "sized":
         length = sized_length
+        waves_only = x_struct + gap + damp_len
+        if length > 2 * waves_only:  # the flaps more than double the tank (and the particles)
+            placed = (f"flaps.x_m up to {max(f.x_m):.3g} m from the paddle" if f.x_m is not None else
+                      f"flaps.count = {f.count} at flaps.spacing_wavelengths = {f.spacing_wavelengths:g} L")
+            notes.append(f"{placed} sizes the tank at {length:.3g} m, {length / waves_only:.1f} x the "
+                         f"{waves_only:.3g} m the waves alone need, with as many times the particles")
     elif w.sizing == "experiment":
         length = EXPERIMENT_TANK_LENGTH_M
     else:
         length = cfg.tank.length_m
-    if x_struct + damp_len > length:
-        raise ConfigError("waves.sizing", f"a {length:.2f} m tank cannot hold the structure at {x_struct:.2f} m "
-                                          f"and a {damp_len:.2f} m damping zone")
+    # Without flap positions the structure position and the damping zone must fit; flaps are checked below.
+    need = damp_len if (f.count and f.x_m is not None) else x_struct + damp_len
+    if need > length:
+        field = {"fixed": "tank.length_m", "experiment": "waves.sizing"}.get(w.sizing, "waves.damping_length_wavelengths")
+        what = f"a {damp_len:.2f} m damping zone (waves.damping_length_wavelengths = {w.damping_length_wavelengths:g} L)"
+        if need > damp_len:
+            what = (f"the structure at {x_struct:.2f} m (waves.structure_distance_wavelengths = "
+                    f"{w.structure_distance_wavelengths:g} L, L = {L:.3f} m) and " + what)
+        raise ConfigError(field, f"a {length:.2f} m tank (waves.sizing = {w.sizing}) cannot hold {what}")
     damp_start = length - damp_len
 
     first_structure = min(f.x_m) if (f.count and f.x_m is not None) else x_struct
@@ -106,9 +133,6 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
             x1 = x_struct + 0.25 * L if damp_start - (x_struct + 0.5 * L) > 0 else x_struct
             gauges = [x_struct, x1, x1 + L / 10, x1 + L / 4]
             structure_gauge, reflection = 0, [1, 2, 3]
-    for i, xg in enumerate(gauges):
-        if not 0 < xg < length:
-            raise ConfigError(f"waves.gauges_x_m[{i}]", f"{xg} m lies outside the {length:.3f} m tank")
 
     omega = 2 * math.pi / T
     phases = None
@@ -144,7 +168,7 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         amps, omegas = [stroke / 2], [omega]
         generation = "first-order piston (Biesel transfer function)"
 
-    warnings_list = list(validity.warnings)
+    warnings_list = list(validity.warnings) + notes
     if f.count:
         from .flaps import CHATTER_LIMIT, chatter_number
 
@@ -175,4 +199,32 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         paddle_omegas_rad_s=omegas, ramp_s=w.ramp_periods * T,
         paddle_phases_rad=phases if phases is not None else [0.0] * len(amps), generation=generation,
         validity_warnings=warnings_list)
+    if f.count:
+        from .flaps import footprint_half_width
+        from .scene import flap_hinges_m
+
+        flap_hinges_m(resolved, scene)  # a flap outside the tank is named before the gauges placed from it
+        for i, xf in enumerate(scene.flaps_x_m):
+            zone = f"the damping zone (from {damp_start:.3f} m, waves.damping_length_wavelengths = {w.damping_length_wavelengths:g} L)"
+            if xf >= damp_start:  # the fluid round it is relaxed to rest: it would measure the damping
+                field = f"flaps.x_m[{i}]" if f.x_m is not None else "flaps.spacing_wavelengths"
+                raise ConfigError(field, f"flap {i} at x = {xf:.3f} m stands in {zone}, where the fluid is brought "
+                                         "to rest; move it ahead of the zone or shorten the zone")
+            if xf + footprint_half_width(f) > damp_start:
+                scene.validity_warnings.append(f"flap {i} at x = {xf:.3f} m reaches into {zone}: the waves it meets are "
+                                     "damped, so its power is not that of the target wave")
+    for i, xg in enumerate(gauges):
+        if not 0 < xg < length:
+            if w.gauges_x_m is not None:
+                raise ConfigError(f"waves.gauges_x_m[{i}]", f"{xg} m lies outside the {length:.3f} m tank")
+            # Placed by the scene, from the first flap or the structure position: name what placed them.
+            if f.count:
+                field = (f"flaps.x_m[{f.x_m.index(min(f.x_m))}]" if f.x_m is not None
+                         else "waves.structure_distance_wavelengths")
+                where = f"the reflection gauges stand up to 0.75 L = {0.75 * L:.3f} m ahead of the first flap"
+            else:
+                field = "waves.structure_distance_wavelengths"
+                where = f"the gauges stand from the structure position to L/4 = {0.25 * L:.3f} m after it"
+            raise ConfigError(field, f"a wave gauge placed from it would lie at {xg:.3f} m, outside the {length:.3f} m "
+                                     f"tank ({where}); change it, or place the gauges with waves.gauges_x_m")
     return resolved, scene

@@ -108,7 +108,7 @@ class FlapsConfig:
     count: int = spec(0, "-", "number of flaps (0 = empty wave tank)", ge=0, le=16)
     shape: Literal["rectangular", "cylindrical", "elliptical", "diamond"] = spec(
         "rectangular", "-", "cross-section of the moving part (see docs/flaps.md)")
-    x_m: list[float] | None = spec(None, "m", "hinge x of each flap from the paddle; null = the first at the structure position, the rest spacing_wavelengths apart")
+    x_m: list[float] | None = spec(None, "m", "hinge x of each flap from the paddle; null = the first at the structure position, the rest spacing_wavelengths apart", gt=0)
     spacing_wavelengths: float = spec(1.0, "L", "distance between neighbouring flaps (paper: 0.68, 1.0, 1.35)", gt=0)
     hinge_height_m: float = spec(0.135, "m", "hinge height above the bed; a fixed base fills the bed to the hinge", gt=0)
     length_m: float = spec(0.31, "m", "hinge to the top of the flap", gt=0)
@@ -168,24 +168,43 @@ class Config:
     settling: SettlingConfig = field(default_factory=SettlingConfig)
     run: RunConfig = field(default_factory=RunConfig)
 
-    def validate(self) -> "Config":
-        """Checks that span several fields."""
+    def validate(self, given: frozenset[str] = frozenset(), latest: frozenset[str] = frozenset()) -> "Config":
+        """Checks that span several fields. ``given``: the dotted fields the user set, ``latest``: those
+        set last (``--set``); a check between two fields names the one set last, else the one given."""
+        def clash(first: str, second: str, message: str):
+            """ConfigError for two fields that do not fit together, naming the one the user set last."""
+            for pool in (latest, given):
+                if (first in pool) != (second in pool):
+                    return ConfigError(first if first in pool else second, message)
+            return ConfigError(first, message)
+
         t = self.tank
         if t.water_depth_m > t.height_m:
-            raise ConfigError("tank.water_depth_m", f"water depth {t.water_depth_m} m exceeds the wall height tank.height_m={t.height_m} m")
+            raise clash("tank.water_depth_m", "tank.height_m", f"water depth tank.water_depth_m={t.water_depth_m} m "
+                                                               f"exceeds the wall height tank.height_m={t.height_m} m")
         if t.water_length_m is not None and t.water_length_m > t.length_m:
-            raise ConfigError("tank.water_length_m", f"{t.water_length_m} m exceeds tank.length_m={t.length_m} m")
+            raise clash("tank.water_length_m", "tank.length_m",
+                        f"tank.water_length_m={t.water_length_m} m exceeds tank.length_m={t.length_m} m")
         dp = self.sph.dp
-        for name, value in (("tank.length_m", t.length_m), ("tank.water_depth_m", t.water_depth_m)):
+        spans = [("tank.water_depth_m", t.water_depth_m)]
+        if self.case != "waves" or self.waves.sizing == "fixed":  # otherwise the waves size the tank
+            spans.insert(0, ("tank.length_m", t.length_m))
+        for name, value in spans:
             if value < 4 * dp:
-                raise ConfigError(name, f"{value} m is less than 4 particle spacings (sph.dp={dp} m)")
-        if self.run.output_interval_s > self.run.duration_s:
-            raise ConfigError("run.output_interval_s", f"{self.run.output_interval_s} s exceeds run.duration_s={self.run.duration_s} s")
-        if self.settling.duration_s >= self.run.duration_s:
-            raise ConfigError("settling.duration_s", f"{self.settling.duration_s} s leaves nothing of run.duration_s={self.run.duration_s} s")
+                raise clash(name, "sph.dp", f"{name}={value} m holds fewer than 4 particle spacings of sph.dp={dp} m")
+        r = self.run
+        if r.output_interval_s > r.duration_s:
+            raise clash("run.output_interval_s", "run.duration_s",
+                        f"run.output_interval_s={r.output_interval_s} s exceeds run.duration_s={r.duration_s} s")
+        if self.settling.duration_s >= r.duration_s:
+            raise clash("settling.duration_s", "run.duration_s", f"settling.duration_s={self.settling.duration_s} s "
+                                                                 f"leaves nothing of run.duration_s={r.duration_s} s")
         f = self.flaps
         if self.case == "free_decay" and (f.count == 0 or f.x_m is None):
             raise ConfigError("flaps.x_m", "case free_decay needs flaps.count >= 1 and their positions flaps.x_m")
+        if f.count and f.x_m is None and self.case != "waves":
+            raise ConfigError("flaps.x_m", f"case {self.case} needs the flap positions flaps.x_m "
+                                           "(only case waves places flaps at the structure position)")
         if any(v < 0 for v in self.pto.damping):
             raise ConfigError("pto.damping", f"dampings must be >= 0 N m s/rad, got {self.pto.damping}")
         if f.count and len(self.pto.damping) not in (1, f.count):
@@ -288,13 +307,22 @@ def _build(cls, data: dict, prefix: str = ""):
     return cls(**kwargs)
 
 
-def config_from_dict(data: dict | None) -> Config:
-    """Validated :class:`Config` from a plain mapping (as parsed from YAML)."""
+def _leaf_paths(data: dict, prefix: str = "") -> set[str]:
+    out = set()
+    for key, value in data.items():
+        path = f"{prefix}{key}"
+        out |= _leaf_paths(value, path + ".") if isinstance(value, dict) else {path}
+    return out
+
+
+def config_from_dict(data: dict | None, latest: frozenset[str] = frozenset()) -> Config:
+    """Validated :class:`Config` from a plain mapping (as parsed from YAML); ``latest``: the dotted
+    keys of the overrides in it (errors between fields blame those first)."""
     if data is None:
         data = {}
     if not isinstance(data, dict):
         raise ConfigError("<root>", "a config must be a mapping of sections")
-    return _build(Config, data).validate()
+    return _build(Config, data).validate(frozenset(_leaf_paths(data)), latest)
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -338,11 +366,14 @@ def load_config(path: str | Path | None = None, overrides: list[str] | None = No
         if not path.is_file():
             raise ConfigError(str(path), "config file not found")
         try:
-            data = yaml.safe_load(path.read_text()) or {}
+            data = yaml.safe_load(path.read_text())
         except yaml.YAMLError as exc:
             raise ConfigError(str(path), f"invalid YAML: {exc}") from None
+        if data is None or data == {}:  # would run the default case unasked
+            raise ConfigError(str(path), "the config file is empty; it needs at least its case "
+                                         "(e.g. 'case: hydrostatic', see configs/validation/)")
     data = apply_overrides(data, overrides or [])
-    return config_from_dict(data)
+    return config_from_dict(data, frozenset(parse_override(o)[0] for o in overrides or []))
 
 
 def reference_table() -> str:

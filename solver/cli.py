@@ -48,11 +48,15 @@ def _parse_sizes(text: str) -> list[int]:
     return out
 
 
-def cmd_run(args) -> int:
-    from .output import prepare_run_dir
-    from .runner import run_case
+def _print_warnings(texts: list[str], indent: str = "") -> None:
+    for text in texts:
+        print(f"{indent}owsc: warning: {text}", file=sys.stderr)
 
-    device = resolve_device(args.device)
+
+def cmd_run(args) -> int:
+    from .output import discard_run_dir, prepare_run_dir
+    from .runner import check_scene, run_case
+
     progress = False if args.no_progress else None
     if args.resume:
         out = Path(args.resume)
@@ -67,7 +71,11 @@ def cmd_run(args) -> int:
         if not args.config:
             raise ConfigError("CONFIG", "give a config file, or --resume DIR")
         cfg = load_config(args.config, args.set)
-        out = prepare_run_dir(args.out, Path(args.config).stem)
+    _print_warnings(check_scene(cfg))  # a config problem of the scene stops here, before any folder exists
+    device = resolve_device(args.device)
+    made = None
+    if not args.resume:
+        out, made = prepare_run_dir(args.out, Path(args.config).stem)
     print(f"owsc run: {args.config or 'resume'} on {device} -> {out}", file=sys.stderr)
     try:
         summary = run_case(cfg, out, device=device, progress=progress, resume=bool(args.resume))
@@ -77,6 +85,10 @@ def cmd_run(args) -> int:
     except RunStopped as exc:
         print(f"owsc run: {exc}", file=sys.stderr)
         return _stopped_exit_code(exc)
+    except BaseException:
+        if not args.resume and discard_run_dir(out, made):
+            print(f"owsc run: the run failed before writing a result; removed {out}", file=sys.stderr)
+        raise
     keys = ("particles", "steps", "sim_time_s", "wall_time_s", "particle_steps_per_s", "device")
     print(json.dumps({k: summary[k] for k in keys}, indent=2))
     return 0
@@ -92,7 +104,8 @@ def _stopped_exit_code(exc: RunStopped) -> int:
 def cmd_grid(args) -> int:
     """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones."""
     from .grid import expand_grid
-    from .runner import CHECKPOINT, run_case
+    from .output import discard_run_dir
+    from .runner import CHECKPOINT, check_scene, run_case
 
     runs = [r for r in expand_grid(args.grid) if all(s in r.name for s in args.only)]
     if not runs:
@@ -114,6 +127,8 @@ def cmd_grid(args) -> int:
         resume = (folder / CHECKPOINT).is_file()
         cfg = load_config(r.config_path, list(r.overrides) + args.set + ["run.progress=false"])
         print(f"[{i + 1}/{len(runs)}] {'resuming' if resume else 'running'} {r.name}", file=sys.stderr)
+        _print_warnings(check_scene(cfg), "  ")
+        fresh = not folder.exists()
         folder.mkdir(parents=True, exist_ok=True)
         try:
             run_case(cfg, folder, device=device, resume=resume)
@@ -125,6 +140,9 @@ def cmd_grid(args) -> int:
             print(f"  {exc}; rerun the grid to continue", file=sys.stderr)
             stopped = exc
             break
+        except BaseException:
+            discard_run_dir(folder, folder if fresh else None)
+            raise
     report = {"runs": len(runs), "finished": done, "diverged": diverged, "out": str(root)}
     if stopped is not None:
         report["stopped"] = folder.name

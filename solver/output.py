@@ -22,6 +22,7 @@ def _atomic_write_bytes(path: Path, data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; the result gets the mode any new file would
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
@@ -31,6 +32,12 @@ def _atomic_write_bytes(path: Path, data: bytes) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)  # the only way to read it is to set it
+    os.umask(mask)
+    return mask
 
 
 def write_text(path: Path, text: str) -> None:
@@ -79,24 +86,63 @@ def _json_default(o):
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
-def prepare_run_dir(out: str | Path | None, name: str, root: str | Path = "runs") -> Path:
-    """The run folder: ``out`` if given (must be new or empty), else runs/NAME/YYYYmmdd-HHMMSS[-k]."""
+def _topmost_missing(path: Path) -> Path | None:
+    top = None
+    for p in (path, *path.parents):
+        if p.exists():
+            break
+        top = p
+    return top
+
+
+def prepare_run_dir(out: str | Path | None, name: str, root: str | Path = "runs") -> tuple[Path, Path | None]:
+    """The run folder: ``out`` if given (must be new or empty), else runs/NAME/YYYYmmdd-HHMMSS[-k].
+
+    Returns (the folder, the topmost folder this call created, or None where ``out`` existed), so that
+    :func:`discard_run_dir` can take back what a failed start made.
+    """
     if out is not None:
         path = Path(out)
-        if path.exists() and (not path.is_dir() or any(path.iterdir())):
+        if path.exists() and not path.is_dir():
+            raise FileExistsError(f"--out {path} is a file; give the path of a new (or empty) folder")
+        if path.exists() and any(path.iterdir()):
             raise FileExistsError(f"--out {path} already exists and is not empty; choose a new folder")
+        top = _topmost_missing(path)
         path.mkdir(parents=True, exist_ok=True)
-        return path
+        return path, top
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     base = Path(root) / name / stamp
     path, k = base, 1
     while True:
+        top = _topmost_missing(path)
         try:
             path.mkdir(parents=True, exist_ok=False)
-            return path
+            return path, top
         except FileExistsError:
             k += 1
             path = base.with_name(f"{stamp}-{k}")
+
+
+def discard_run_dir(path: Path, top: Path | None) -> bool:
+    """Takes back a run folder whose run failed before writing a result: removes its config.yaml and
+    the folders up to ``top`` (as made by :func:`prepare_run_dir`) that are then empty. A folder with
+    anything else in it (a time series, a checkpoint to resume from) is kept. True if it was removed."""
+    path = Path(path)
+    if any(p.name != "config.yaml" for p in path.iterdir()):
+        return False
+    (path / "config.yaml").unlink(missing_ok=True)
+    if top is None:
+        return False
+    p = path
+    while True:
+        try:
+            p.rmdir()  # only while empty: a parent shared with another run stays
+        except OSError:
+            break
+        if p == top:
+            break
+        p = p.parent
+    return not path.exists()
 
 
 def write_png(path: Path, fig, dpi: int = 130) -> None:

@@ -27,6 +27,21 @@ def sample_times(cfg: Config, extra: list[float]) -> list[float]:
 CHECKPOINT = "checkpoint.npz"
 
 
+def check_scene(cfg: Config) -> list[str]:
+    """Resolves and checks the scene the Simulator will build from ``cfg`` without building it, so a
+    layout that cannot be built raises its ConfigError before a run folder exists. Returns the
+    warnings the run will carry (``warnings`` in its summary)."""
+    if cfg.case == "waves":
+        from .wave_tank import resolve_wave_scene
+
+        return list(resolve_wave_scene(cfg)[1].validity_warnings)
+    if cfg.flaps.count:
+        from .scene import flap_hinges_m
+
+        flap_hinges_m(cfg)
+    return []
+
+
 def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
     meta = {"rows": rows, "case": case.state_dict(), "next_sample": next_index, "wall_time_s": sim.wall_time_s}
     arrays = {f"sim.{k}": v for k, v in sim.save_state().items()}
@@ -164,6 +179,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
         "divergence": diverged.to_dict() if diverged else None,
         "dp_m": m.dp, "h_m": m.h, "c0_m_s": m.c0, "integrator": cfg.sph.integrator,
         "density_diffusion": cfg.sph.density_diffusion, "resumed": resume,
+        "warnings": list(m.wave_scene.validity_warnings) if m.wave_scene is not None else [],
     }
     if diverged is None:
         summary.update(case.summary())

@@ -11,7 +11,6 @@ The warm-up is timed in a fresh cache folder, so it is the one-off cost of a new
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import tempfile
 import time

@@ -14,6 +14,7 @@ import numpy as np
 import warp as wp
 
 from .config import Config
+from .errors import ConfigError
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
 from .scene import KIND_FLUID, KIND_HINGED, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
 
@@ -188,8 +189,12 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
     cell = 2.0 * h
     ncx = int(math.ceil((lay.grid_hi[0] - lay.grid_lo[0]) / cell))
     ncz = int(math.ceil((lay.grid_hi[1] - lay.grid_lo[1]) / cell))
+    if n_tanks * npt >= 2**31 - 1:
+        raise ConfigError("run.tanks", f"{n_tanks} tanks of {npt} particles do not fit 32-bit particle ids; "
+                                       "use fewer tanks or a larger sph.dp")
     if n_tanks * ncx * ncz >= 2**31 - 1:
-        raise ValueError("the cell grid of this batch does not fit 32-bit keys; use fewer tanks or a larger dp")
+        raise ConfigError("run.tanks", f"{n_tanks} tanks of {ncx} x {ncz} cells do not fit the 32-bit cell keys; "
+                                       "use fewer tanks or a larger sph.dp")
     params = make_params(cfg, ncx, ncz)
 
     world = np.repeat(np.arange(n_tanks, dtype=np.int32), npt)

@@ -179,7 +179,7 @@ class Simulator:
         healthy = self.ws.fail_info.numpy()[:, FAIL_COUNT] == 0
         for w in range(n):
             if not np.isfinite(t_end[w]):
-                raise ValueError(f"advance_to: t_end_s = {t_end[w]!r} s (tank {w}) is not a finite time; "
+                raise ValueError(f"advance_to: t_end_s = {float(t_end[w])!r} s (tank {w}) is not a finite time; "
                                  f"the clock reads {clock[w]:.9g} s")
             if healthy[w] and t_end[w] < clock[w]:
                 raise ValueError(f"advance_to: t_end_s = {t_end[w]:.9g} s (tank {w}) is earlier than the tank's "

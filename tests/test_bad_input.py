@@ -183,3 +183,10 @@ def test_output_files_follow_the_umask(tmp_path, umask, mode):
         os.umask(old)
     assert (tmp_path / "a.txt").stat().st_mode & 0o777 == mode
     assert (tmp_path / "b.json").stat().st_mode & 0o777 == mode
+
+
+def test_a_batch_too_large_for_32_bit_ids_names_run_tanks():
+    from solver.simulator import Simulator
+
+    with pytest.raises(ConfigError, match=r"run.tanks.*32-bit particle ids"):
+        Simulator(load_config(TINY, ["run.tanks=2000000"]), device="cpu")

@@ -145,7 +145,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"warning: {note}", file=sys.stderr)
     policy = ConstantDamping(args.damping, env)
     u = env.unwrapped
-    out = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/evaluate")
+    try:  # after the env is made, so that bad input leaves no folder
+        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/evaluate")
+    except FileExistsError as e:
+        parser.error(f"argument --out: {e}")
 
     rows, episodes = [], []
     for k in range(args.episodes):

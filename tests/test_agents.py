@@ -99,6 +99,14 @@ def test_evaluate_bad_input_exits_2_naming_the_argument(argv, name, capsys):
     assert e.value.code == 2 and name in capsys.readouterr().err
 
 
+def test_evaluate_refuses_a_used_out_folder(tmp_path, cache, capsys):
+    (tmp_path / "eval").mkdir()
+    (tmp_path / "eval" / "old.txt").write_text("x")
+    with pytest.raises(SystemExit) as e:
+        run_evaluate(tmp_path, cache)
+    assert e.value.code == 2 and "--out" in capsys.readouterr().err
+
+
 def test_evaluate_config_without_flaps_exits_2(capsys, tmp_path):
     with pytest.raises(SystemExit) as e:
         evaluate_main(["configs/validation/dam_break.yaml", "--damping", "1", "--device", "cpu",

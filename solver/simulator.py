@@ -11,6 +11,7 @@ once as a graph and replayed. After each block the host reads the clocks and the
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,7 +159,9 @@ class Simulator:
                 with wp.ScopedCapture(device=self.model.device) as capture:
                     self._block()
                 self._graph = capture.graph
-            except Exception:
+            except Exception as exc:
+                warnings.warn(f"CUDA graph capture failed ({exc}); stepping without graphs (slower: one host "
+                              "read per step)", RuntimeWarning, stacklevel=2)
                 self.use_graphs = False
                 self._graph = None
             return

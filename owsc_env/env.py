@@ -24,7 +24,8 @@ class OWSCEnv(gym.Env):
     PTO, the paper's case, is the policy that always returns the same action.
 
     The scene is any flap config (``case: waves``, ``flaps.count >= 1``), e.g. ``configs/paper/wc4.yaml``
-    or the tiny CPU scene ``configs/tiny/single_flap.yaml``, with ``--set``-style overrides.
+    with ``overrides=["flaps.count=1"]`` (the paper configs set no flaps themselves) or the tiny CPU
+    scene ``configs/tiny/single_flap.yaml``, with ``--set``-style overrides.
 
     ## Action Space
 
@@ -84,8 +85,8 @@ class OWSCEnv(gym.Env):
     waves reflected by the first flap, reflected again by the paddle (which absorbs nothing), are
     back at the flap: 3 x_f / c_g - warmup_s, x_f the first flap's distance from the paddle. An
     ``episode_s`` beyond it warns (once per scene). In the paper's sized tanks (flap 2 L from the
-    paddle) and the tiny scene it is about 0: a longer one needs a longer paddle-to-flap distance
-    (``waves.structure_distance_wavelengths``).
+    paddle) it is 1.5-1.8 s (WC1, WC4, WC6 with one flap), in the tiny scene 0: a longer one needs a
+    longer paddle-to-flap distance (``waves.structure_distance_wavelengths``).
 
     ## Arguments
 
@@ -93,7 +94,7 @@ class OWSCEnv(gym.Env):
     import gymnasium as gym
     import owsc_env
 
-    env = gym.make("owsc_env/OWSC-v0", config="configs/paper/wc4.yaml", overrides=["pto.damping=20"],
+    env = gym.make("owsc_env/OWSC-v0", config="configs/paper/wc4.yaml", overrides=["flaps.count=1", "pto.damping=20"],
                    control_interval_s=0.1, episode_s=20.0, device="cuda")
     ```
 

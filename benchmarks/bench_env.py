@@ -1,7 +1,7 @@
 """Env timings: warm-up (cache miss), make (cache hit), reset and control step of OWSCEnv and of
 OWSCVectorEnv at several batch sizes.
 
-    python benchmarks/bench_env.py [--config configs/tiny/single_flap.yaml] [--device cpu|cuda]
+    python benchmarks/bench_env.py [--config configs/tiny/single_flap.yaml] [--set KEY=VALUE ...] [--device cpu|cuda]
                                    [--num-envs 1,4] [--control-interval-s 0.05] [--steps 5]
                                    [--warmup-s S] [--warm-phases K] [--out FILE.json]
 
@@ -24,14 +24,14 @@ def _timed(fn):
 
 
 def bench(config: str, device: str | None, num_envs: list[int], control_interval_s: float, steps: int,
-          warmup_s: float | None, warm_phases: int) -> dict:
+          warmup_s: float | None, warm_phases: int, overrides: list[str] = ()) -> dict:
     import numpy as np
 
     import owsc_env
     from owsc_env import warm_start
 
     with tempfile.TemporaryDirectory() as cache:
-        kw = dict(control_interval_s=control_interval_s, episode_s=control_interval_s * (steps + 1),
+        kw = dict(overrides=list(overrides), control_interval_s=control_interval_s, episode_s=control_interval_s * (steps + 1),
                   warm_phases=warm_phases, warmup_s=warmup_s, cache_dir=cache, device=device)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the clean-window warning says nothing about speed
@@ -50,10 +50,17 @@ def bench(config: str, device: str | None, num_envs: list[int], control_interval
                 venv = owsc_env.OWSCVectorEnv(config, num_envs=n, **kw)
                 _, t_reset = _timed(lambda: venv.reset(seed=0))
                 a = np.zeros(venv.action_space.shape, np.float32)
+                venv.step(a)  # the first step captures the CUDA graph: not timed
+                sim_wall0, batch0 = venv.sim.wall_time_s, venv.sim.batch_steps
                 times = [_timed(lambda: venv.step(a))[1] for _ in range(steps)]
                 step = float(np.median(times))
+                # Env overhead: the part of the step wall time spent outside Simulator.advance_to.
+                sim_share = (venv.sim.wall_time_s - sim_wall0) / sum(times)
                 out["vector"].append({"num_envs": n, "reset_wall_s": t_reset, "step_wall_s": step,
-                                      "env_steps_per_s": n / step, "batch_steps": venv.sim.batch_steps})
+                                      "env_steps_per_s": n / step, "env_overhead": 1.0 - sim_share,
+                                      "solver_steps_per_control_step": (venv.sim.batch_steps - batch0) / steps,
+                                      "particle_steps_per_s": venv.sim.model.n * (venv.sim.batch_steps - batch0) / sum(times)})
+                venv.close()
     return out
 
 
@@ -66,6 +73,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--steps", type=int, default=5, help="control steps timed per env (median reported)")
     p.add_argument("--warmup-s", type=float, default=None, help="default: the env's rule")
     p.add_argument("--warm-phases", type=int, default=2)
+    p.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
+                   help="config override, as for owsc run")
     p.add_argument("--out", default=None, help="also write the results here (JSON)")
     args = p.parse_args(argv)
     try:
@@ -77,13 +86,15 @@ def main(argv: list[str] | None = None) -> int:
     import warp as wp
 
     wp.config.quiet = True
-    res = bench(args.config, args.device, num_envs, args.control_interval_s, args.steps, args.warmup_s, args.warm_phases)
+    res = bench(args.config, args.device, num_envs, args.control_interval_s, args.steps, args.warmup_s, args.warm_phases,
+                args.overrides)
     print(f"{res['device']}, {res['particles_per_tank']} particles per tank, control interval {args.control_interval_s} s")
     print(f"warm-up {res['warm_up_wall_s']:.2f} s (once per scene), make from the disk cache {res['make_from_disk_cache_wall_s']:.2f} s")
     print(f"OWSCEnv: reset {res['single']['reset_wall_s'] * 1e3:.2f} ms, step {res['single']['step_wall_s']:.3f} s")
     for v in res["vector"]:
         print(f"OWSCVectorEnv({v['num_envs']}): reset {v['reset_wall_s'] * 1e3:.1f} ms, step {v['step_wall_s']:.3f} s, "
-              f"{v['env_steps_per_s']:.2f} env steps/s")
+              f"{v['env_steps_per_s']:.2f} env steps/s, env overhead {100 * v['env_overhead']:.1f} %, "
+              f"{v['solver_steps_per_control_step']:.0f} solver steps, {v['particle_steps_per_s']:.3g} particle-steps/s")
     if args.out:
         from solver import output
 

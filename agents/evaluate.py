@@ -127,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     # A constant policy is exact in any range that holds it: a linear map over [1, 100] widened to NU.
     nu_min, nu_max = min(1.0, args.damping), max(100.0, args.damping)
     try:

@@ -85,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"argument --steps: must be >= 1, got {args.steps}")
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     res = bench(args.config, args.device, num_envs, args.control_interval_s, args.steps, args.warmup_s, args.warm_phases,
                 args.overrides)
     print(f"{res['device']}, {res['particles_per_tank']} particles per tank, control interval {args.control_interval_s} s")

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 # Keys of summary.json that measure the machine, not the run.
-TIMING_KEYS = {"wall_time_s", "compile_time_s", "particle_steps_per_s"}
+TIMING_KEYS = {"wall_time_s", "compile_time_s", "setup_time_s", "particle_steps_per_s"}
 
 
 def first_difference(a: Path, b: Path) -> str | None:

@@ -52,7 +52,7 @@ def main(argv=None) -> int:
         p.error("give OUT.npz, or --compare A B")
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     overrides = args.overrides if args.overrides is not None else ["flaps.count=1", "waves.height_over_dp=4.9"]
     res = episode(args.config, overrides, args.num_envs, args.steps, args.device, args.cache_dir)
     np.savez(args.out, **res)

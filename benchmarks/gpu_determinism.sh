@@ -2,17 +2,17 @@
 # One device call: is a GPU run repeatable bit for bit, and what did per-tank clocks and the ordered
 # torque sum cost? Runs `owsc bench` (250k / 1M / 4M) and the sealed WC4 H/dp 15 flap case twice
 # with this tree, and both once with an older tree for comparison on the same card.
-# Usage on the GPU machine: bash benchmarks/gpu_determinism.sh OUTDIR [OLD_TREE.tar]
+# Usage on the GPU machine: [SKIP_BENCH=1] bash benchmarks/gpu_determinism.sh OUTDIR [OLD_TREE.tar]
 #   (OLD_TREE.tar: `git archive COMMIT solver configs pyproject.toml`)
 set -uo pipefail
 out=${1:?output folder}
 old_tar=${2:-}
-mkdir -p "$out"
+mkdir -p "$out/runs"
 export PYTHONUNBUFFERED=1
 here=$(pwd)
 case_cfg=benchmarks/results/gpu_flap_wc4_seal/sized_hdp15/config.yaml
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
-bench() { python3 -m solver.cli bench --device cuda --steps 300 --sizes 250k,1m,4m "$@" 2>&1 >/dev/null | grep -v "^Module"; }
+bench() { [ -n "${SKIP_BENCH:-}" ] && return; python3 -m solver.cli bench --device cuda --steps 300 --sizes 250k,1m,4m "$@" 2>&1 >/dev/null | grep -v "^Module"; }
 flap() { python3 -m solver.cli run "$here/$case_cfg" --device cuda --no-progress --out "$1" > "$1.log" 2>&1; \
          python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(sys.argv[1], s['steps'], 'steps', round(s['wall_time_s'],1), 's', 'P_e', s['mean_power_w'], 'W/m')" "$1/summary.json"; }
 {

@@ -18,7 +18,7 @@ def resolve_device(name: str | None) -> str:
     """cuda when present (or asked for), else cpu; a request for a missing CUDA device is an error."""
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     wp.init()
     if name is None:
         return "cuda:0" if wp.is_cuda_available() else "cpu"

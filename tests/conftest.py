@@ -3,7 +3,7 @@
 import warp as wp
 import pytest
 
-wp.config.quiet = True
+wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
 
 
 @pytest.fixture(scope="session")

@@ -136,6 +136,11 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     x0 = t.x0_m
     n_len = int(round(t.length_m / dp))
     n_height = int(round(t.height_m / dp))
+    # Particle ids and cell keys are 32-bit: refuse before numpy tries to lay out billions of particles.
+    lattice = (n_len + 2 * layers) * (n_height + layers)
+    if lattice >= 2**31 - 1:
+        raise ConfigError("sph.dp", f"dp = {dp:g} m lays out about {lattice:.3g} particle sites in the "
+                                    f"{t.length_m:g} x {t.height_m:g} m tank, more than 32-bit particle ids hold")
     n_water_x = int(round((t.water_length_m or t.length_m) / dp))
     n_water_z = int(round(t.water_depth_m / dp))
     depth = n_water_z * dp

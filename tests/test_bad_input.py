@@ -190,3 +190,10 @@ def test_a_batch_too_large_for_32_bit_ids_names_run_tanks():
 
     with pytest.raises(ConfigError, match=r"run.tanks.*32-bit particle ids"):
         Simulator(load_config(TINY, ["run.tanks=2000000"]), device="cpu")
+
+
+def test_a_spacing_too_fine_for_32_bit_ids_names_sph_dp():
+    from solver.simulator import Simulator
+
+    with pytest.raises(ConfigError, match=r"sph.dp.*32-bit particle ids"):
+        Simulator(load_config(str(ROOT / "configs/validation/dam_break.yaml"), ["sph.dp=1e-5"]), device="cpu")

@@ -1,0 +1,96 @@
+"""One batched episode of an OWSCVectorEnv from one warm-start phase: every tank starts from the same
+state, so tanks that differ only in their controller see the same waves (agents.search, agents.compare).
+
+The episode runs through ``venv.step`` (the path an agent takes); the angle and rate recorded are the
+observation's, in rad and rad/s (owsc_env.observation's scales).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class BatchEpisode:
+    """Time series of one batched episode; arrays indexed [sample, tank, flap], sample 0 = the warm start."""
+
+    t_s: np.ndarray  # (samples,) time since the warm start
+    energy_j: np.ndarray  # energy absorbed since the start, J/m
+    damping: np.ndarray  # damping in force over the interval ending at each sample (sample 0: the start's)
+    angle_rad: np.ndarray
+    rate_rad_s: np.ndarray
+    diverged: np.ndarray  # (tanks,) bool
+    divergence: list[str]
+
+
+def reset_to_phase(venv, phase: int) -> np.ndarray:
+    """Restores warm-start phase ``phase`` into every tank of ``venv``; their observations (tanks, size).
+
+    OWSCVectorEnv.reset draws each tank's phase at random; a comparison needs one start for all, which
+    the engine under it (``venv.tanks``, owsc_env.tanks.TankBatch) gives."""
+    tanks = venv.unwrapped.tanks
+    n = len(tanks.warm.times_s)
+    if not 0 <= phase < n:
+        raise ValueError(f"warm phase must be in [0, {n - 1}], got {phase}")
+    tanks.reset_tanks(np.arange(venv.num_envs), [phase] * venv.num_envs)
+    return tanks.obs.copy()
+
+
+def per_tank(infos: dict, key: str, n: int) -> np.ndarray:
+    """``infos[key]`` per tank, taken from ``final_info`` for the tanks whose episode just ended."""
+    values = np.array(infos[key], copy=True) if key in infos else None
+    final = infos.get("_final_info", np.zeros(n, bool))
+    if final.any():
+        fin = infos["final_info"]
+        if values is None:
+            values = np.array(fin[key], copy=True)
+        values[final] = fin[key][final]
+    return values
+
+
+def run_batch(venv, policy, phase: int) -> BatchEpisode:
+    """All tanks from warm phase ``phase`` for one episode, actions from ``policy(obs (tanks, size))``.
+
+    A tank that diverges is autoreset by the env and goes on from another start: from then on its
+    energy stays where it was and it is flagged in ``diverged``."""
+    tanks = venv.unwrapped.tanks
+    lay, n = tanks.obs_layout, venv.num_envs
+    names = lay.names
+    ia = [names.index(f"angle_{f}") for f in range(lay.n_flaps)]
+    ir = [names.index(f"rate_{f}") for f in range(lay.n_flaps)]
+    obs = reset_to_phase(venv, phase)
+    if hasattr(policy, "reset"):
+        policy.reset()
+    energy = [np.zeros((n, lay.n_flaps))]
+    damping = [tanks.damping_map.to_damping(obs[:, [names.index(f"damping_action_{f}") for f in range(lay.n_flaps)]])]
+    angle, rate = [obs[:, ia] * lay.angle_scale_rad], [obs[:, ir] * lay.rate_scale_rad_s]
+    diverged, divergence = np.zeros(n, bool), [""] * n
+    for _ in range(tanks.max_steps):
+        obs, _, _, truncated, infos = venv.step(policy(obs))
+        seen = obs.copy()
+        if truncated.any():
+            seen[truncated] = np.stack([infos["final_obs"][i] for i in np.nonzero(truncated)[0]])
+        de = np.where(diverged[:, None], 0.0, per_tank(infos, "energy_j", n))
+        newly = per_tank(infos, "diverged", n) & ~diverged
+        for i in np.nonzero(newly)[0]:
+            divergence[i] = str(infos["final_info"]["divergence"][i])
+        diverged |= newly
+        energy.append(energy[-1] + de)
+        damping.append(per_tank(infos, "damping", n))
+        angle.append(seen[:, ia] * lay.angle_scale_rad)
+        rate.append(seen[:, ir] * lay.rate_scale_rad_s)
+    t = np.arange(tanks.max_steps + 1) * tanks.control_interval_s  # the solver lands on each interval's end
+    return BatchEpisode(t, np.array(energy), np.array(damping), np.array(angle), np.array(rate),
+                        diverged, divergence)
+
+
+def window_power(ep: BatchEpisode, period_s: float) -> tuple[np.ndarray, list[float]]:
+    """Mean power per tank and flap (W/m) over the whole wave periods that end the episode (as
+    ``owsc evaluate``), and that window (s); NaN and [] where the episode is shorter than one period."""
+    from .evaluate import period_window_power
+
+    samples, n, flaps = ep.energy_j.shape
+    power, window = period_window_power(ep.t_s, ep.energy_j.reshape(samples, n * flaps), period_s)
+    return power.reshape(n, flaps), window

@@ -1,5 +1,5 @@
-"""One batched episode of an OWSCVectorEnv from one warm-start phase: every tank starts from the same
-state, so tanks that differ only in their controller see the same waves (agents.search, agents.compare).
+"""One batched episode of an OWSCVectorEnv from chosen warm-start phases: tanks that start from the same
+phase and differ only in their controller see the same waves (agents.search, agents.compare).
 
 The episode runs through ``venv.step`` (the path an agent takes); the angle and rate recorded are the
 observation's, in rad and rad/s (owsc_env.observation's scales).
@@ -25,16 +25,17 @@ class BatchEpisode:
     divergence: list[str]
 
 
-def reset_to_phase(venv, phase: int) -> np.ndarray:
-    """Restores warm-start phase ``phase`` into every tank of ``venv``; their observations (tanks, size).
+def reset_to_phases(venv, phases) -> np.ndarray:
+    """Restores warm-start phase ``phases[i]`` into tank i of ``venv``; their observations (tanks, size).
 
-    OWSCVectorEnv.reset draws each tank's phase at random; a comparison needs one start for all, which
-    the engine under it (``venv.tanks``, owsc_env.tanks.TankBatch) gives."""
+    OWSCVectorEnv.reset draws each tank's phase at random; a comparison needs chosen starts, which the
+    engine under it (``venv.tanks``, owsc_env.tanks.TankBatch) gives."""
     tanks = venv.unwrapped.tanks
     n = len(tanks.warm.times_s)
-    if not 0 <= phase < n:
-        raise ValueError(f"warm phase must be in [0, {n - 1}], got {phase}")
-    tanks.reset_tanks(np.arange(venv.num_envs), [phase] * venv.num_envs)
+    phases = np.asarray(phases, int)
+    if phases.shape != (venv.num_envs,) or phases.min() < 0 or phases.max() >= n:
+        raise ValueError(f"phases must be {venv.num_envs} warm phases in [0, {n - 1}], got {phases.tolist()}")
+    tanks.reset_tanks(np.arange(venv.num_envs), phases)
     return tanks.obs.copy()
 
 
@@ -50,8 +51,8 @@ def per_tank(infos: dict, key: str, n: int) -> np.ndarray:
     return values
 
 
-def run_batch(venv, policy, phase: int) -> BatchEpisode:
-    """All tanks from warm phase ``phase`` for one episode, actions from ``policy(obs (tanks, size))``.
+def run_batch(venv, policy, phases) -> BatchEpisode:
+    """Tank i from warm phase ``phases[i]`` for one episode, actions from ``policy(obs (tanks, size))``.
 
     A tank that diverges is autoreset by the env and goes on from another start: from then on its
     energy stays where it was and it is flagged in ``diverged``."""
@@ -60,7 +61,7 @@ def run_batch(venv, policy, phase: int) -> BatchEpisode:
     names = lay.names
     ia = [names.index(f"angle_{f}") for f in range(lay.n_flaps)]
     ir = [names.index(f"rate_{f}") for f in range(lay.n_flaps)]
-    obs = reset_to_phase(venv, phase)
+    obs = reset_to_phases(venv, phases)
     if hasattr(policy, "reset"):
         policy.reset()
     energy = [np.zeros((n, lay.n_flaps))]
@@ -88,9 +89,12 @@ def run_batch(venv, policy, phase: int) -> BatchEpisode:
 
 def window_power(ep: BatchEpisode, period_s: float) -> tuple[np.ndarray, list[float]]:
     """Mean power per tank and flap (W/m) over the whole wave periods that end the episode (as
-    ``owsc evaluate``), and that window (s); NaN and [] where the episode is shorter than one period."""
+    ``owsc evaluate``), or over the whole episode where it is shorter than one period; and that window (s)."""
     from .evaluate import period_window_power
 
     samples, n, flaps = ep.energy_j.shape
-    power, window = period_window_power(ep.t_s, ep.energy_j.reshape(samples, n * flaps), period_s)
+    energy = ep.energy_j.reshape(samples, n * flaps)
+    power, window = period_window_power(ep.t_s, energy, period_s)
+    if not window:
+        power, window = energy[-1] / ep.t_s[-1], [0.0, float(ep.t_s[-1])]
     return power.reshape(n, flaps), window

@@ -1,0 +1,202 @@
+"""``owsc search``: the best constant damping, or the best switched controller, of a scene, all
+candidates as the tanks of ONE OWSCVectorEnv, so the whole search is one batched episode.
+
+    owsc search CONFIG [--controller constant|switched] [--count N] [--centre NU] [--factors F ...]
+                [--phases K ...] [--set K=V ...] [--agent-config FILE] [env flags] [--device cpu|cuda] [--out DIR]
+
+constant: ``--count`` dampings log-spaced over the env's [nu_min, nu_max]. switched: SwitchedDamping
+(nu_out, nu_back) on the grid ``--centre`` x ``--factors`` squared (default centre: the linear-theory
+optimum, agents.linear_theory), its diagonal being constant dampings. Every candidate runs from each
+warm phase of ``--phases`` (default all) on identical starts; its score is the mean PTO power over the
+whole wave periods that end the episode (as owsc evaluate; the whole episode if shorter than a
+period), summed over flaps, averaged over phases.
+Writes ``search.json`` (every candidate, the best, the linear optimum, the window, the env) and, with
+matplotlib, ``search.png`` (power against damping). Exit 1 if a candidate diverged, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import env_args
+
+DEFAULT_FACTORS = (0.25, 0.5, 1.0, 2.0, 4.0)
+
+
+@dataclass
+class Candidate:
+    """A controller to try: ``make(env)`` builds its policy for the batch env."""
+
+    label: str
+    kind: str  # constant | switched | model
+    params: dict
+    make: object = field(repr=False)
+
+
+def constant(nu: float, label: str | None = None) -> Candidate:
+    from .policies import ConstantDamping
+
+    return Candidate(label or f"constant {nu:.4g}", "constant", {"damping": float(nu)},
+                     lambda env: ConstantDamping(nu, env))
+
+
+def switched(nu_out: float, nu_back: float, label: str | None = None) -> Candidate:
+    from .controllers import SwitchedDamping
+
+    return Candidate(label or f"switched {nu_out:.4g}/{nu_back:.4g}", "switched",
+                     {"nu_out": float(nu_out), "nu_back": float(nu_back)},
+                     lambda env: SwitchedDamping.for_env(env, nu_out, nu_back))
+
+
+def constant_grid(nu_min: float, nu_max: float, count: int) -> list[Candidate]:
+    return [constant(nu) for nu in np.geomspace(nu_min, nu_max, count)]
+
+
+def switched_grid(centre: float, factors, nu_min: float, nu_max: float) -> list[Candidate]:
+    """(centre f_out, centre f_back) for every pair of factors (len(factors)^2), clipped to [nu_min, nu_max]."""
+    clip = lambda nu: float(np.clip(nu, nu_min, nu_max))  # noqa: E731
+    return [switched(clip(centre * a), clip(centre * b)) for a in factors for b in factors]
+
+
+@dataclass
+class Scores:
+    """Per candidate: mean power (W/m, summed over flaps, mean over phases), per phase, the episode."""
+
+    power_w: np.ndarray  # (candidates,)
+    power_per_phase_w: np.ndarray  # (candidates, phases)
+    diverged: np.ndarray  # (candidates,) bool
+    window_s: list
+    episode: object  # rollout.BatchEpisode, tanks ordered candidate-major (tank = c * phases + p)
+
+
+def run_candidates(venv, candidates: list[Candidate], phases) -> Scores:
+    """One batched episode: tank c * len(phases) + p runs candidate c from warm phase phases[p]."""
+    from .policies import TankGroups
+    from .rollout import run_batch, window_power
+
+    phases = list(phases)
+    groups = TankGroups([(c.make(venv), len(phases)) for c in candidates])
+    ep = run_batch(venv, groups, np.tile(phases, len(candidates)))
+    power, window = window_power(ep, venv.unwrapped.tanks.scene.period_s)
+    per_phase = power.sum(axis=1).reshape(len(candidates), len(phases))
+    diverged = ep.diverged.reshape(len(candidates), len(phases)).any(axis=1)
+    return Scores(np.where(diverged, np.nan, per_phase.mean(axis=1)), per_phase, diverged, window, ep)
+
+
+def score_table(candidates: list[Candidate], scores: Scores, flux_w_m: float) -> list[dict]:
+    return [{"label": c.label, "kind": c.kind, **c.params, "mean_power_w": float(p),
+             "capture_factor": float(p / flux_w_m), "power_per_phase_w": pp.tolist(), "diverged": bool(d)}
+            for c, p, pp, d in zip(candidates, scores.power_w, scores.power_per_phase_w, scores.diverged)]
+
+
+def best(rows: list[dict]) -> dict | None:
+    ok = [r for r in rows if not r["diverged"] and math.isfinite(r["mean_power_w"])]
+    return max(ok, key=lambda r: r["mean_power_w"]) if ok else None
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="owsc search", description=__doc__.split("\n\n")[0])
+    env_args.add_arguments(p)
+    p.add_argument("--controller", choices=("constant", "switched"), default="constant")
+    p.add_argument("--count", type=int, default=32, help="constant: dampings to try (default 32)")
+    p.add_argument("--centre", type=float, default=None, help="switched: centre damping (default: linear optimum)")
+    p.add_argument("--factors", type=float, nargs="+", default=list(DEFAULT_FACTORS),
+                   help=f"switched: factors of the centre for nu_out and nu_back (default {DEFAULT_FACTORS})")
+    p.add_argument("--phases", type=int, nargs="+", default=None, help="warm phases to start from (default all)")
+    return p
+
+
+def plot_search(rows: list[dict], linear_nu: float | None):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.semilogx([r["damping"] for r in rows], [r["mean_power_w"] for r in rows], "o-", label="SPH, one batched episode")
+    if linear_nu is not None:
+        ax.axvline(linear_nu, color="k", ls="--", label=f"linear-theory optimum {linear_nu:.3g}")
+    ax.set_xlabel("PTO damping (N m s/rad per m)")
+    ax.set_ylabel("mean power (W/m)")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.count < 2:
+        parser.error(f"argument --count: must be >= 2, got {args.count}")
+    if any(not (math.isfinite(f) and f > 0) for f in args.factors):
+        parser.error(f"argument --factors: must be finite and > 0, got {args.factors}")
+    from solver import output
+    from solver.errors import ConfigError
+
+    import warp as wp
+
+    from .linear_theory import linear_optimum
+
+    wp.config.quiet = True
+    try:
+        spec = env_args.resolve(args, None)
+    except (OSError, ValueError) as e:
+        parser.error(f"argument --agent-config: {e}")
+    phases = args.phases if args.phases is not None else list(range(spec["args"].get("warm_phases", 8)))
+    per_phase = args.count if args.controller == "constant" else len(args.factors) ** 2
+    try:
+        venv, notes = env_args.make_vector_env(spec, per_phase * len(phases), args.device, args.cache_dir)
+    except ConfigError as e:
+        parser.error(str(e))
+    except ValueError as e:
+        parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
+    lin = linear_optimum(venv.sim.config, venv.tanks.scene)
+    dm = venv.damping_map
+    if args.controller == "constant":
+        candidates = constant_grid(dm.nu_min, dm.nu_max, args.count)
+    else:
+        centre = args.centre if args.centre is not None else (lin or {}).get("optimal_damping_n_m_s")
+        if centre is None:
+            parser.error("argument --centre: needed where linear theory gives no optimum (a submerged flap)")
+        candidates = switched_grid(centre, args.factors, dm.nu_min, dm.nu_max)
+    try:
+        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/search")
+    except FileExistsError as e:
+        parser.error(f"argument --out: {e}")
+    wall0 = time.perf_counter()
+    try:
+        scores = run_candidates(venv, candidates, phases)
+    except ValueError as e:
+        parser.error(f"argument --phases: {e}")
+    wall = time.perf_counter() - wall0
+    flux = venv.tanks.flux_w_m
+    rows = score_table(candidates, scores, flux)
+    top = best(rows)
+    summary = {"controller": args.controller, "best": top, "candidates": rows, "linear_optimum": lin,
+               "phases": phases, "power_window_s": scores.window_s, "incident_energy_flux_w_m": flux,
+               "tanks": venv.num_envs, "wall_time_s": wall, "warnings": notes, "env": spec,
+               "device": venv.sim.device_name, "config": venv.sim.config.to_dict()}
+    output.write_json(out / "search.json", summary)
+    if args.controller == "constant":
+        try:
+            output.write_png(out / "search.png", plot_search(rows, lin and lin["optimal_damping_n_m_s"]))
+        except ImportError:  # matplotlib missing: the figure is optional
+            pass
+    for r in rows:
+        print(f"{r['label']:>28} P {r['mean_power_w']:.5g} W/m  CF {r['capture_factor']:.4f}"
+              + ("  DIVERGED" if r["diverged"] else ""))
+    if top is not None:
+        print(f"best: {top['label']} (P {top['mean_power_w']:.5g} W/m, CF {top['capture_factor']:.4f})"
+              + (f"; linear-theory optimum {lin['optimal_damping_n_m_s']:.4g}" if lin else ""))
+    print(f"{len(candidates)} candidates x {len(phases)} phases in one batch of {venv.num_envs} tanks, {wall:.1f} s; wrote {out}")
+    return 1 if scores.diverged.any() else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,7 +1,13 @@
-"""``owsc evaluate``: run a fixed policy through the OWSC env and write what it absorbed.
+"""``owsc evaluate``: run a policy through the OWSC env and write what it absorbed.
 
     owsc evaluate CONFIG --policy constant --damping NU [--set K=V ...] [--episode-s S]
                   [--control-interval-s S] [--episodes N] [--warmup-s S] [--warm-phases K] [--device cpu|cuda] [--out DIR] [--seed N]
+    owsc evaluate CONFIG --policy classical --nu-out NU --nu-back NU [same options]
+    owsc evaluate CONFIG --policy RUN_DIR [--set K=V ...] [--episode-s S] [--episodes N] [--seed N] ...
+
+``classical``: agents.controllers.SwitchedDamping. RUN_DIR: a model saved by owsc train (or a .zip in
+it), predicting deterministically; the env is the run's (its control interval, damping range and map,
+warm phases, warm-up and overrides, then ``--set``), so the same seed repeats the same episodes.
 
 Every step goes through ``env.step`` (the same path an agent takes). Writes into --out:
 ``timeseries.csv`` (one row per control step: episode, episode time, action, damping, flap angle and
@@ -22,17 +28,19 @@ from pathlib import Path
 
 import numpy as np
 
-POLICIES = ("constant",)
+POLICIES = ("constant", "classical")  # or a run folder of owsc train
 
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="owsc evaluate", description=__doc__.split("\n\n")[0])
     p.add_argument("config", help="a flap scene (case: waves, flaps.count >= 1)")
-    p.add_argument("--policy", choices=POLICIES, default="constant", help="fixed policy (default constant)")
-    p.add_argument("--damping", type=float, required=True, help="PTO damping NU of every flap (N m s/rad per m)")
+    p.add_argument("--policy", default="constant", help="constant | classical | RUN_DIR of owsc train (default constant)")
+    p.add_argument("--damping", type=float, default=None, help="constant: PTO damping NU of every flap (N m s/rad per m)")
+    p.add_argument("--nu-out", type=float, default=None, help="classical: damping while the flap swings out (N m s/rad per m)")
+    p.add_argument("--nu-back", type=float, default=None, help="classical: damping while it swings back (N m s/rad per m)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="config override, as for owsc run")
-    p.add_argument("--episode-s", type=float, default=20.0, help="episode length (s of simulated time, default 20)")
+    p.add_argument("--episode-s", type=float, default=None, help="episode length (s of simulated time, default 20 or the model's)")
     p.add_argument("--control-interval-s", type=float, default=0.1, help="control interval (s, default 0.1)")
     p.add_argument("--episodes", type=int, default=1, help="episodes to run (default 1)")
     p.add_argument("--warmup-s", type=float, default=None,
@@ -46,13 +54,20 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _check(args, parser) -> None:
-    for name in ("damping", "episode_s", "control_interval_s", "warmup_s"):
+    if args.policy not in POLICIES and not Path(args.policy).exists():
+        parser.error(f"argument --policy: must be one of {POLICIES} or a run folder of owsc train, got {args.policy!r}")
+    needed = {"constant": ("damping",), "classical": ("nu_out", "nu_back")}.get(args.policy, ())
+    for name in needed:
+        if getattr(args, name) is None:
+            parser.error(f"argument --{name.replace('_', '-')}: needed by --policy {args.policy}")
+    for name in ("damping", "nu_out", "nu_back", "episode_s", "control_interval_s", "warmup_s"):
         v = getattr(args, name)
         if v is None:
             continue
-        if not math.isfinite(v) or v < 0 or (v == 0 and name != "damping"):
-            parser.error(f"argument --{name.replace('_', '-')}: must be finite and {'>= 0' if name == 'damping' else '> 0'}, got {v}")
-    if args.control_interval_s > args.episode_s:
+        dampings = ("damping", "nu_out", "nu_back")
+        if not math.isfinite(v) or v < 0 or (v == 0 and name not in dampings):
+            parser.error(f"argument --{name.replace('_', '-')}: must be finite and {'>= 0' if name in dampings else '> 0'}, got {v}")
+    if args.episode_s is not None and args.control_interval_s > args.episode_s:
         parser.error(f"argument --control-interval-s: {args.control_interval_s} s exceeds --episode-s {args.episode_s} s")
     for name in ("episodes", "warm_phases"):
         if getattr(args, name) < 1:
@@ -77,6 +92,8 @@ def run_episode(env, policy, seed: int | None, episode: int) -> tuple[list[dict]
     obs, info = env.reset(seed=seed)
     phase = info["warm_phase"]
     n = u.action_space.shape[0]
+    if hasattr(policy, "reset"):
+        policy.reset()
     rows = []
     t, energy = [0.0], [np.zeros(n)]
     reward_sum, steps, solver_steps, diverged, divergence = 0.0, 0, 0, False, ""
@@ -123,19 +140,31 @@ def main(argv: list[str] | None = None) -> int:
     from solver import output
     from solver.errors import ConfigError
 
-    from .policies import ConstantDamping
+    from .policies import ConstantDamping, SB3Policy
 
     import warp as wp
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
-    # A constant policy is exact in any range that holds it: a linear map over [1, 100] widened to NU.
-    nu_min, nu_max = min(1.0, args.damping), max(100.0, args.damping)
+    wp.config.quiet = True
+    model = SB3Policy(args.policy) if args.policy not in POLICIES else None
+    if model is not None:  # the run's env: what the model was trained on
+        spec = model.env_spec
+        overrides, env_kw = list(spec["overrides"]) + list(args.overrides), dict(spec["args"])
+        if args.episode_s is not None:
+            env_kw["episode_s"] = args.episode_s
+        cache_dir = args.cache_dir if args.cache_dir is not None else spec.get("cache_dir")
+    else:
+        # A fixed policy is exact in any range that holds it: a linear map over [1, 100] widened to its dampings.
+        nus = [v for v in (args.damping, args.nu_out, args.nu_back) if v is not None]
+        overrides = list(args.overrides)
+        env_kw = {"control_interval_s": args.control_interval_s, "episode_s": args.episode_s or 20.0,
+                  "nu_min": min([1.0, *nus]), "nu_max": max([100.0, *nus]), "damping_map": "linear",
+                  "warm_phases": args.warm_phases, "warmup_s": args.warmup_s}
+        cache_dir = args.cache_dir
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            env = gym.make("owsc_env/OWSC-v0", config=args.config, overrides=args.overrides,
-                           control_interval_s=args.control_interval_s, episode_s=args.episode_s, nu_min=nu_min,
-                           nu_max=nu_max, damping_map="linear", warm_phases=args.warm_phases, warmup_s=args.warmup_s, cache_dir=args.cache_dir, device=args.device)
+            env = gym.make("owsc_env/OWSC-v0", config=args.config, overrides=overrides, cache_dir=cache_dir,
+                           device=args.device, **env_kw)
     except ConfigError as e:
         parser.error(str(e))
     except ValueError as e:
@@ -143,7 +172,18 @@ def main(argv: list[str] | None = None) -> int:
     notes = [str(w.message) for w in caught]
     for note in notes:
         print(f"warning: {note}", file=sys.stderr)
-    policy = ConstantDamping(args.damping, env)
+    if model is not None:
+        try:
+            model.check_env(env)
+        except ValueError as e:
+            parser.error(f"argument --policy: {e}")
+        policy = model
+    elif args.policy == "classical":
+        from .controllers import SwitchedDamping
+
+        policy = SwitchedDamping.for_env(env, args.nu_out, args.nu_back)
+    else:
+        policy = ConstantDamping(args.damping, env)
     u = env.unwrapped
     try:  # after the env is made, so that bad input leaves no folder
         out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/evaluate")
@@ -157,14 +197,14 @@ def main(argv: list[str] | None = None) -> int:
         episodes.append(s)
     output.write_csv(out / "timeseries.csv", rows)
     cf = [e["capture_factor"] for e in episodes if e["capture_factor"] is not None]
-    summary = {"policy": args.policy, "damping": args.damping, "episodes": episodes,
+    summary = {"policy": args.policy, "damping": args.damping, "nu_out": args.nu_out, "nu_back": args.nu_back,
+               "episodes": episodes,
                "mean_power_w": np.mean([e["mean_power_w"] for e in episodes], axis=0).tolist(),
                "capture_factor": float(np.mean(cf)) if cf else None,
                "incident_energy_flux_w_m": u.tanks.flux_w_m, "wave_period_s": u.tanks.scene.period_s,
                "clean_window_s": u.clean_window_s, "warnings": notes,
-               "env": {"control_interval_s": args.control_interval_s, "episode_s": args.episode_s,
-                       "nu_min": nu_min, "nu_max": nu_max, "damping_map": "linear", "warm_phases": args.warm_phases,
-                       "warmup_s": u.tanks.warmup_s, "seed": args.seed, "device": u.sim.device_name},
+               "env": {**env_kw, "overrides": overrides, "warmup_s": u.tanks.warmup_s, "seed": args.seed,
+                       "device": u.sim.device_name},
                "power_note": "mean over the whole wave periods ending at the episode's end, from the PTO energy counter",
                "config": u.sim.config.to_dict()}
     output.write_json(out / "summary.json", summary)

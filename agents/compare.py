@@ -146,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     from .linear_theory import linear_optimum
     from .policies import SB3Policy
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     models = {v: SB3Policy(v) for k, v in kinds if k == "model"}
     model_env = next(iter(models.values())).env_spec if models else None
     try:

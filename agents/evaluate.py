@@ -144,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     model = SB3Policy(args.policy) if args.policy not in POLICIES else None
     if model is not None:  # the run's env: what the model was trained on
         spec = model.env_spec

@@ -143,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from .linear_theory import linear_optimum
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     try:
         spec = env_args.resolve(args, None)
     except (OSError, ValueError) as e:

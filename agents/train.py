@@ -203,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     if args.resume:
         run = Path(args.resume)
         try:

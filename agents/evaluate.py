@@ -62,7 +62,7 @@ def _check(args, parser) -> None:
 def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) -> tuple[np.ndarray, list[float]]:
     """Mean power per flap (W/m) over the whole periods that end at the last sample, and that window (s).
     ``t_s`` starts at 0 with ``energy_j`` (samples, flaps) the energy absorbed since then."""
-    from solver.flap_power import window_mean_power
+    from solver.bodies.flap_power import window_mean_power
 
     n = math.floor(t_s[-1] / period_s + 1e-9)
     if n < 1:
@@ -120,7 +120,7 @@ def main(argv: list[str] | None = None) -> int:
     import gymnasium as gym
 
     import owsc_env  # noqa: F401  (registers the env)
-    from solver import output
+    from solver.running import output
     from solver.errors import ConfigError
 
     from .policies import ConstantDamping

@@ -85,8 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"OWSCVectorEnv({v['num_envs']}): reset {v['reset_wall_s'] * 1e3:.1f} ms, step {v['step_wall_s']:.3f} s, "
               f"{v['env_steps_per_s']:.2f} env steps/s")
     if args.out:
-        from solver import output
-
+        from solver.running import output
         output.write_json(args.out, res)
     return 0
 

@@ -27,9 +27,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from period_table import window_amplitude  # noqa: E402
 from speed_accuracy import finished_runs, hdp_list, richardson, run_series, sizing_list  # noqa: E402
 
-from solver import output  # noqa: E402
-
-# The plain amplitude fit takes in part of the lean's drift (solver.wave_analysis.harmonic_fit); the
+from solver.running import output  # noqa: E402
+# The plain amplitude fit takes in part of the lean's drift (solver.flume.analysis.harmonic_fit); the
 # detrended one, fitted beside a straight line, is free of it. Both are charted.
 # (results.csv column, axis label, the linear reference's column)
 METRICS = (("mean_power_total_w", "P_e (W/m)", "linear_mean_power_total_w"),
@@ -38,7 +37,7 @@ METRICS = (("mean_power_total_w", "P_e (W/m)", "linear_mean_power_total_w"),
 
 
 def linear_reference(s: dict) -> dict:
-    """The isolated-flap linear potential-flow values in a summary (solver.flaps.linear_response)."""
+    """The isolated-flap linear potential-flow values in a summary (solver.bodies.flaps.linear_response)."""
     ref = s.get("linear_theory_isolated_flap")
     if not ref:
         return {}

@@ -21,11 +21,12 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from solver import flaps, output  # noqa: E402
+from solver.running import output  # noqa: E402
+from solver.bodies import flaps
 from solver.config import load_config  # noqa: E402
 from solver.errors import ConfigError, SimulationDiverged  # noqa: E402
-from solver.scene import KIND_FLUID  # noqa: E402
-from solver.simulator import Simulator  # noqa: E402
+from solver.scene.tank import KIND_FLUID  # noqa: E402
+from solver.core.simulator import Simulator  # noqa: E402
 
 
 def scene(dp: float, angle: float, duration: float, seal: bool, length_m: float):

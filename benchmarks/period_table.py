@@ -4,7 +4,7 @@
 
 Each RUN_DIR holds config.yaml and timeseries.csv of a waves run with flaps, finished or still going
 (a run resumed across device calls is read on the same periods as a finished one). The periods end at
-the run's duration, where the summary's power window ends (solver.flap_power.period_table). Power is
+the run's duration, where the summary's power window ends (solver.bodies.flap_power.period_table). Power is
 the rise of the absorbed-energy counter over a period (W/m), the amplitude a first-harmonic fit of
 the angle over that period beside a straight line (rad), so the lean's drift does not leak into it.
 A last row compares the last two runs, period by period. For finished runs a line follows with the
@@ -24,10 +24,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver import output  # noqa: E402
+from solver.running import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
-from solver.flap_power import angle_amplitudes, period_table  # noqa: E402
-from solver.wave_tank import resolve_wave_scene  # noqa: E402
+from solver.bodies.flap_power import angle_amplitudes, period_table  # noqa: E402
+from solver.flume.wave_scene import resolve_wave_scene  # noqa: E402
 
 
 def read_run(run: Path, flap: int) -> tuple[float, float, dict[str, np.ndarray]]:

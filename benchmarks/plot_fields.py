@@ -19,8 +19,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver import output  # noqa: E402
-from solver.vtk import read_particles_vtk  # noqa: E402
+from solver.running import output  # noqa: E402
+from solver.running.vtk import read_particles_vtk  # noqa: E402
 
 
 def load(path: Path) -> dict:

@@ -13,9 +13,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver import output  # noqa: E402
-
-
+from solver.running import output  # noqa: E402
 def main(argv: list[str]) -> int:
     if len(argv) < 2:
         print(__doc__)

@@ -24,10 +24,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver import output  # noqa: E402
+from solver.running import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
 from solver.errors import RunStopped, SimulationDiverged  # noqa: E402
-from solver.runner import CHECKPOINT, run_case  # noqa: E402
+from solver.running.runner import CHECKPOINT, run_case  # noqa: E402
 
 
 def run_series(wc: int, hdps: list[float], sizings: list[str], device: str | None, out: Path,

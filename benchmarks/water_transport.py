@@ -20,13 +20,13 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver import output  # noqa: E402
+from solver.running import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
-from solver.flap_power import period_means  # noqa: E402
-from solver.kernels.integrate import T as CLOCK_T  # noqa: E402
-from solver.runner import CHECKPOINT, read_checkpoint  # noqa: E402
-from solver.scene import build_tank  # noqa: E402
-from solver.wave_tank import resolve_wave_scene  # noqa: E402
+from solver.bodies.flap_power import period_means  # noqa: E402
+from solver.core.kernels.integrate import T as CLOCK_T  # noqa: E402
+from solver.running.runner import CHECKPOINT, read_checkpoint  # noqa: E402
+from solver.scene.tank import build_tank  # noqa: E402
+from solver.flume.wave_scene import resolve_wave_scene  # noqa: E402
 
 
 def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None]:

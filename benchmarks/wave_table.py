@@ -9,7 +9,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solver.wave_theory import stokes_wavelength  # noqa: E402
+from solver.flume.wave_theory import stokes_wavelength  # noqa: E402
 
 
 def main(argv: list[str]) -> int:

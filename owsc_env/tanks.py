@@ -12,8 +12,8 @@ import numpy as np
 import warp as wp
 
 from solver import load_config
-from solver.simulator import PTO_DAMPING_MAX, Simulator
-from solver.wave_gauges import WaveGauges
+from solver.core.simulator import PTO_DAMPING_MAX, Simulator
+from solver.flume.gauges import WaveGauges
 
 from . import warm_start
 from .action import DampingMap, check_action

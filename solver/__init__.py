@@ -9,7 +9,7 @@ __all__ = ["Config", "load_config", "ConfigError", "SimulationDiverged", "Simula
 def __getattr__(name):
     # Importing the simulator pulls in Warp; keep `import solver` light for config tooling.
     if name == "Simulator":
-        from .simulator import Simulator
+        from .core.simulator import Simulator
 
         return Simulator
     raise AttributeError(name)

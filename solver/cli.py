@@ -54,8 +54,8 @@ def _print_warnings(texts: list[str], indent: str = "") -> None:
 
 
 def cmd_run(args) -> int:
-    from .output import discard_run_dir, prepare_run_dir
-    from .runner import check_scene, run_case
+    from .running.output import discard_run_dir, prepare_run_dir
+    from .running.runner import check_scene, run_case
 
     progress = False if args.no_progress else None
     if args.resume:
@@ -103,9 +103,9 @@ def _stopped_exit_code(exc: RunStopped) -> int:
 
 def cmd_grid(args) -> int:
     """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones."""
-    from .grid import expand_grid
-    from .output import discard_run_dir
-    from .runner import CHECKPOINT, check_scene, run_case
+    from .running.grid import expand_grid
+    from .running.output import discard_run_dir
+    from .running.runner import CHECKPOINT, check_scene, run_case
 
     runs = [r for r in expand_grid(args.grid) if all(s in r.name for s in args.only)]
     if not runs:
@@ -151,8 +151,8 @@ def cmd_grid(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from .bench import run_bench
-    from .output import write_json
+    from .running.bench import run_bench
+    from .running.output import write_json
 
     device = resolve_device(args.device)
     sizes = _parse_sizes(args.sizes) if args.sizes else ([250_000, 1_000_000, 4_000_000] if device != "cpu" else [20_000])

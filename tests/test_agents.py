@@ -11,7 +11,7 @@ import pytest
 import owsc_env
 from agents.evaluate import main as evaluate_main
 from agents.policies import ConstantDamping
-from solver.simulator import Simulator
+from solver.core.simulator import Simulator
 
 TINY = "configs/tiny/single_flap.yaml"
 FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from solver.config import ConfigError, load_config
-from solver.runner import check_scene
-from solver.wave_tank import resolve_wave_scene
+from solver.running.runner import check_scene
+from solver.flume.wave_scene import resolve_wave_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = str(ROOT / "configs/tiny/single_flap.yaml")
@@ -52,7 +52,7 @@ def test_flaps_one_minimum_spacing_apart_are_accepted_and_spacing_wavelengths_is
 
 
 def test_the_scene_builder_refuses_overlapping_flaps_too():
-    from solver.scene import build_tank
+    from solver.scene.tank import build_tank
 
     with pytest.raises(ConfigError, match="minimum spacing"):
         build_tank(load_config(FREE_DECAY, ["flaps.count=2", "flaps.x_m=[4.0, 4.0]", "pto.damping=0"]))
@@ -134,7 +134,7 @@ def test_a_far_flap_that_grows_the_sized_tank_is_warned():
 
 def test_a_run_that_fails_to_start_leaves_no_folder(tmp_path, monkeypatch):
     from solver import cli
-    from solver.simulator import Simulator
+    from solver.core.simulator import Simulator
 
     def broken(self, *args, **kwargs):
         raise RuntimeError("device lost")
@@ -173,8 +173,7 @@ def test_out_naming_a_file_says_so(tmp_path):
 
 @pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o027, 0o640)])
 def test_output_files_follow_the_umask(tmp_path, umask, mode):
-    from solver import output
-
+    from solver.running import output
     old = os.umask(umask)
     try:
         output.write_text(tmp_path / "a.txt", "x")
@@ -186,7 +185,7 @@ def test_output_files_follow_the_umask(tmp_path, umask, mode):
 
 
 def test_a_batch_too_large_for_32_bit_ids_names_run_tanks():
-    from solver.simulator import Simulator
+    from solver.core.simulator import Simulator
 
     with pytest.raises(ConfigError, match=r"run.tanks.*32-bit particle ids"):
         Simulator(load_config(TINY, ["run.tanks=2000000"]), device="cpu")

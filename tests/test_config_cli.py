@@ -90,11 +90,10 @@ def test_cli_bad_input_exits_2():
 
 def test_killed_run_resumes_to_the_same_result(tmp_path):
     """A run interrupted after a checkpoint and resumed ends exactly where an uninterrupted one does."""
-    from solver.runner import CHECKPOINT, _write_checkpoint, run_case
-    from solver.simulator import Simulator
+    from solver.running.runner import CHECKPOINT, _write_checkpoint, run_case
+    from solver.core.simulator import Simulator
     from solver.cases import CASES
-    from solver import runner
-
+    from solver.running import runner
     args = ["sph.dp=0.02", "run.duration_s=0.06", "run.output_interval_s=0.01", "run.progress=false"]
     whole = run_case(load_config("configs/validation/dam_break.yaml", args), tmp_path / "whole")
 
@@ -130,8 +129,8 @@ def test_sigterm_stops_at_a_checkpoint_and_resume_loses_nothing(tmp_path, monkey
     import signal
 
     from solver.errors import RunStopped
-    from solver.runner import CHECKPOINT, run_case
-    from solver.simulator import Simulator
+    from solver.running.runner import CHECKPOINT, run_case
+    from solver.core.simulator import Simulator
 
     args = ["sph.dp=0.02", "run.duration_s=0.06", "run.output_interval_s=0.01", "run.progress=false"]
     whole = run_case(load_config("configs/validation/dam_break.yaml", args), tmp_path / "whole", device="cpu")

@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from solver.cases import martin_moyce_n2
-from solver.runner import run_case
+from solver.cases.validation import martin_moyce_n2
+from solver.running.runner import run_case
 from helpers import dam_break
 
 

@@ -32,7 +32,7 @@ def make(cache, **kw):
 
 def test_import_registers_without_warp():
     code = ("import sys, gymnasium, owsc_env; assert 'owsc_env/OWSC-v0' in gymnasium.registry; "
-            "bad = [m for m in ('warp', 'torch', 'stable_baselines3', 'solver.simulator') if m in sys.modules]; "
+            "bad = [m for m in ('warp', 'torch', 'stable_baselines3', 'solver.core.simulator') if m in sys.modules]; "
             "assert not bad, bad")
     subprocess.run([sys.executable, "-c", code], check=True)
 
@@ -78,7 +78,7 @@ def test_reset_from_cache_equals_simulated_state(cache):
     """The restored tank is the state a fresh simulator reaches through the same stops (bit for bit),
     whether the snapshots come from memory or from the npz on disk."""
     from solver import load_config
-    from solver.simulator import Simulator
+    from solver.core.simulator import Simulator
 
     env = make(cache).unwrapped
     warm_start._MEMORY.clear()
@@ -108,7 +108,6 @@ def test_cache_file_is_written_whole(cache):
 
 def test_cache_key_follows_the_scene(cache):
     from solver import load_config
-
     cfg = load_config(TINY)
     key = warm_start.cache_key(cfg, "cpu", 2, 0.2)
     assert key == warm_start.cache_key(load_config(TINY, ["run.tanks=3"]), "cpu", 2, 0.2)

@@ -9,7 +9,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import owsc_env
-from solver.simulator import Simulator
+from solver.core.simulator import Simulator
 
 TINY = "configs/tiny/single_flap.yaml"
 FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,

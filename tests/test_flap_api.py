@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from solver.config import load_config
-from solver.simulator import Simulator
+from solver.core.simulator import Simulator
 
 TINY = ["run.duration_s=1.0", "run.tanks=2"]
 
@@ -42,7 +42,7 @@ def test_bad_damping_is_refused(sim):
 
 
 def test_wave_gauges_read_every_tank(sim):
-    from solver.wave_gauges import WaveGauges
+    from solver.flume.gauges import WaveGauges
 
     fresh = Simulator(load_config("configs/tiny/single_flap.yaml", TINY), device="cpu")
     x0 = fresh.config.tank.x0_m

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from solver import flaps
+from solver.bodies import flaps
 from solver.config import FlapsConfig, load_config
-from solver.scene import KIND_FLUID, KIND_HINGED, KIND_WALL, build_tank
+from solver.scene.tank import KIND_FLUID, KIND_HINGED, KIND_WALL, build_tank
 
 BASE = ["case=free_decay", "tank.length_m=1.6", "tank.height_m=0.4", "tank.water_depth_m=0.2", "sph.dp=0.01",
         "flaps.count=1", "flaps.x_m=[0.8]", "flaps.hinge_height_m=0.05", "flaps.length_m=0.14", "flaps.thickness_m=0.06",
@@ -81,7 +81,7 @@ def test_turned_start_keeps_the_body_frame_and_clears_the_fluid():
 
 
 def test_light_flap_chatter_warning():
-    from solver.wave_tank import resolve_wave_scene
+    from solver.flume.wave_scene import resolve_wave_scene
 
     _, tiny = resolve_wave_scene(load_config("configs/tiny/single_flap.yaml"))
     assert any("chatter number 0.58" in w for w in tiny.validity_warnings)  # chattered with nu = 0 on the CPU
@@ -92,8 +92,7 @@ def test_light_flap_chatter_warning():
 def test_thin_flap_radiation_matches_biesel_and_energy():
     """Bed-hinged thin flap: the radiated wave per unit angle is Biesel's flap transfer function
     (published H/S values), and the radiation damping carries exactly the radiated energy flux."""
-    from solver import wave_theory as wt
-
+    from solver.flume import wave_theory as wt
     d = 0.5
     for kd in (0.5, 1.0, 2.0):
         omega = math.sqrt(9.81 * kd / d * math.tanh(kd))

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.flap_power import period_table, power_summary
+from solver.bodies.flap_power import period_table, power_summary
 
 
 def sinusoid(nu, amp, period, t):

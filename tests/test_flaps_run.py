@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from solver.config import load_config
-from solver.runner import run_case
+from solver.running.runner import run_case
 
 
 @pytest.fixture(scope="module")

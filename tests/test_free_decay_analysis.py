@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.cases import first_swing
+from solver.bodies.flap_power import first_swing
 
 
 @pytest.mark.parametrize("zeta", [0.05, 0.1, 0.35])

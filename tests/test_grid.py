@@ -3,7 +3,7 @@
 import pytest
 
 from solver.errors import ConfigError
-from solver.grid import expand_grid
+from solver.running.grid import expand_grid
 
 
 def test_paper_grid_has_576_valid_runs():

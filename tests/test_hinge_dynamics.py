@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import warp as wp
 
-from solver.kernels import bodies as kb
-from solver.kernels.common import SphParams
+from solver.core.kernels import bodies as kb
+from solver.core.kernels.common import SphParams
 
 
 def integrate(torque_of_t, inertia, nu, dt, t_end, mass=0.0, cg=(0.0, 0.0), limit=0.0, g=9.81, stages="symplectic"):

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from solver.runner import run_case
+from solver.running.runner import run_case
 from helpers import hydrostatic
 
 
@@ -29,7 +29,7 @@ def test_tank_far_from_origin_behaves_like_tank_at_origin():
     Over 0.02 s of settled still water particles move about 1e-6 m, below one float32 step at
     20 m (1.9e-6 m): float32 coordinates would freeze or quantise that motion.
     """
-    from solver.simulator import Simulator
+    from solver.core.simulator import Simulator
 
     steps = []
     for x0 in (0.0, 20.0):
@@ -49,8 +49,8 @@ def test_tank_far_from_origin_behaves_like_tank_at_origin():
 
 def test_gauges_read_still_water():
     """Both gauge readings of a still tank: the C = 1/2 surface at the depth, the column integral = depth."""
-    from solver.wave_gauges import surface_from_colour
-    from solver.simulator import Simulator
+    from solver.flume.gauges import surface_from_colour
+    from solver.core.simulator import Simulator
 
     cfg = hydrostatic("settling.duration_s=0.2", "run.duration_s=0.5")
     sim = Simulator(cfg, "cpu")

@@ -5,9 +5,9 @@ import pytest
 import warp as wp
 
 from solver.config import load_config
-from solver.kernels.common import SphParams, eos_pressure, wendland_grad_factor, wendland_w
-from solver.model import make_params
-from solver.scene import hydrostatic_density
+from solver.core.kernels.common import SphParams, eos_pressure, wendland_grad_factor, wendland_w
+from solver.core.model import make_params
+from solver.scene.tank import hydrostatic_density
 
 
 @wp.kernel

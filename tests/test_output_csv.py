@@ -1,11 +1,9 @@
-"""solver.output: a CSV written by write_csv reads back column by column; a missing column is named."""
+"""solver.running.output: a CSV written by write_csv reads back column by column; a missing column is named."""
 
 import numpy as np
 import pytest
 
-from solver import output
-
-
+from solver.running import output
 def test_csv_columns_round_trip_and_missing_column_is_named(tmp_path):
     path = tmp_path / "series.csv"
     output.write_csv(path, [{"t_s": 0.1 * k, "theta_0_rad": 0.01 * k} for k in range(5)])

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.simulator import Simulator
+from solver.core.simulator import Simulator
 from helpers import dam_break
 
 SMALL = ["sph.dp=0.02", "run.duration_s=0.1"]

@@ -3,7 +3,7 @@
 import pytest
 
 from solver.errors import SimulationDiverged
-from solver.simulator import Simulator
+from solver.core.simulator import Simulator
 from helpers import dam_break, hydrostatic
 
 SHORT_DAM = ["sph.dp=0.01", "run.duration_s=0.2", "run.output_interval_s=0.02"]
@@ -38,7 +38,7 @@ def test_too_low_speed_of_sound_is_detected():
 
 def test_density_diffusion_off_lets_pressure_noise_grow():
     """Without delta-SPH the still-water pressure field is noisy; with it, within 2 % (test_hydrostatic)."""
-    from solver.cases import Hydrostatic
+    from solver.cases.validation import Hydrostatic
 
     def pressure_error(sim, cfg):
         return Hydrostatic(sim.model).sample(sim.time_s, sim)["pressure_error_max"]

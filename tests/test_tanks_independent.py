@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from solver import load_config
-from solver.simulator import Simulator
+from solver.core.simulator import Simulator
 
 TINY = "configs/tiny/single_flap.yaml"
 DAMPINGS = [0.2, 0.5, 1.0, 3.0]  # N m s/rad per m, one per tank: the tanks take different time steps

@@ -3,8 +3,8 @@
 import numpy as np
 
 from solver.config import load_config
-from solver.runner import run_case
-from solver.vtk import read_particles_vtk
+from solver.running.runner import run_case
+from solver.running.vtk import read_particles_vtk
 
 
 def test_vtk_snapshots_round_trip(tmp_path):

@@ -5,9 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from solver import wave_analysis as wa
-
-
+from solver.flume import analysis as wa
 def _field(x, t, a_i, a_r, k, w, phase_r=0.7):
     return a_i * np.cos(w * t - k * x) + a_r * np.cos(w * t + k * x + phase_r)
 

@@ -4,9 +4,9 @@ import math
 
 import pytest
 
-from solver import wave_theory as wt
+from solver.flume import wave_theory as wt
 from solver.config import ConfigError, load_config
-from solver.wave_tank import resolve_wave_scene
+from solver.flume.wave_scene import resolve_wave_scene
 
 
 def test_paper_configs_are_sized_to_their_waves():
@@ -32,7 +32,7 @@ def test_wei_flume_keeps_its_length_and_warns():
 @pytest.mark.parametrize("paddle", ["piston", "flap"])
 def test_second_order_paddle_signal(paddle):
     """Order 2 adds a 2 omega harmonic: the Schaffer (1996) stroke, as an angle for the flap."""
-    from solver.wavemaker_second_order import second_order_stroke
+    from solver.flume.wavemaker import second_order_stroke
 
     cfg, sc = resolve_wave_scene(load_config("configs/paper/wc4.yaml", [f"waves.paddle={paddle}", "waves.order=2"]))
     assert len(sc.paddle_amplitudes) == 2 and sc.paddle_omegas_rad_s[1] == pytest.approx(2 * sc.paddle_omegas_rad_s[0])
@@ -68,7 +68,7 @@ def test_jonswap_paddle_signal_reproduces_the_sea():
 
 def test_jonswap_paddle_runs_on_the_cpu():
     """Smoke run: a 64-component flap signal drives the paddle particles (no divergence, motion follows)."""
-    from solver.simulator import Simulator
+    from solver.core.simulator import Simulator
 
     cfg = load_config(None, ["case=waves", "waves.kind=jonswap", "tank.water_depth_m=0.2", "waves.height_m=0.03",
                              "waves.period_s=0.8", "waves.order=1", "waves.ramp_periods=0", "sph.dp=0.025",

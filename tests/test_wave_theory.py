@@ -6,8 +6,7 @@ import warnings
 import numpy as np
 import pytest
 
-from solver import wave_theory as wt
-
+from solver.flume import wave_theory as wt
 KD = np.array([0.5, 0.75, 1.0, 1.5, 2.0, 3.0])
 
 
@@ -96,7 +95,7 @@ def test_jonswap_spectrum_and_components():
     T_rec = 2 * math.pi / (w[1] - w[0])  # one repeat period: the periodogram resolves every component
     t = np.arange(0, T_rec, 0.02)
     eta = np.sum(a[:, None] * np.cos(w[:, None] * t[None, :] + ph[:, None]), axis=0)
-    from solver.wave_analysis import spectral_height
+    from solver.flume.analysis import spectral_height
 
     hm0, tpeak = spectral_height(t, eta)
     assert hm0 == pytest.approx(4 * math.sqrt(np.sum(a**2) / 2), rel=1e-3)

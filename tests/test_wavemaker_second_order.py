@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from solver import wave_theory as wt
-from solver.wavemaker_second_order import evanescent_wavenumbers, second_order_stroke
+from solver.flume import wave_theory as wt
+from solver.flume.wavemaker import evanescent_wavenumbers, second_order_stroke
 
 CASES = [(0.147, 1.8, 0.448), (0.05, 1.2, 0.4), (0.10, 3.0, 0.5), (0.02, 0.8, 0.6)]
 

@@ -10,7 +10,7 @@ surface gauge's mean level sits 7 mm high while the volume gauge's stays within 
 import pytest
 
 from solver.config import load_config
-from solver.runner import run_case
+from solver.running.runner import run_case
 
 CFG = ["case=waves", "tank.water_depth_m=0.2", "waves.height_m=0.04", "waves.period_s=0.8", "waves.order=1",
        "waves.paddle=flap", "waves.structure_distance_wavelengths=1.0", "sph.dp=0.02", "run.duration_s=6.5",

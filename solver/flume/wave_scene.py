@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import wave_theory as wt
-from .config import Config
-from .errors import ConfigError
-from .wavemaker_second_order import second_order_stroke
+from ..config import Config
+from ..errors import ConfigError
+from .wavemaker import second_order_stroke
 
 EXPERIMENT_TANK_LENGTH_M = 16.7  # Wei et al. (2016) flume
 MIN_WAVELENGTH_DP = 10  # fewer particle spacings per wavelength resolve no wave
@@ -170,7 +170,7 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
 
     warnings_list = list(validity.warnings) + notes
     if f.count:
-        from .flaps import CHATTER_LIMIT, chatter_number
+        from ..bodies.flaps import CHATTER_LIMIT, chatter_number
 
         chi = chatter_number(f, dp, cfg.sph.coef_h, cfg.sph.cfl, cfg.sph.rho0_kg_m3)
         if chi > CHATTER_LIMIT:
@@ -200,8 +200,8 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         paddle_phases_rad=phases if phases is not None else [0.0] * len(amps), generation=generation,
         validity_warnings=warnings_list)
     if f.count:
-        from .flaps import footprint_half_width
-        from .scene import flap_hinges_m
+        from ..bodies.flaps import footprint_half_width
+        from ..scene.tank import flap_hinges_m
 
         flap_hinges_m(resolved, scene)  # a flap outside the tank is named before the gauges placed from it
         for i, xf in enumerate(scene.flaps_x_m):

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import Config
-from .errors import ConfigError
+from ..config import Config
+from ..errors import ConfigError
 
 KIND_FLUID, KIND_WALL, KIND_MOVING, KIND_HINGED = 0, 1, 2, 3
 MOTION_PISTON, MOTION_FLAP, MOTION_HINGED = 1, 2, 3
@@ -103,7 +103,7 @@ def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
     them) where a flap's footprint reaches the paddle's stroke or the far wall, or comes closer to a
     neighbour's than 2 dp (a column of water between them; closer, the bodies and particles overlap).
     """
-    from . import flaps
+    from ..bodies import flaps
 
     t, dp, f = cfg.tank, cfg.sph.dp, cfg.flaps
     x0, length = t.x0_m, round(t.length_m / dp) * dp
@@ -170,7 +170,7 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     owners = [np.full(len(fluid), -1, np.int32), np.full(len(bed), -1, np.int32),
               np.where(left_kind == KIND_MOVING, 0, -1).astype(np.int32), np.full(len(right), -1, np.int32)]
     if cfg.flaps.count:
-        from . import flaps
+        from ..bodies import flaps
 
         props = flaps.properties(cfg.flaps)
         taken = set()

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .wave_analysis import harmonic_fit
+from ..flume.analysis import harmonic_fit
 
 
 def period_means(t_s, y, t_start_s: float, period_s: float, n_periods: int) -> list[float]:
@@ -115,3 +115,25 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
             "theta_amplitude_rad": [float(a) for a in amps],
             "theta_amplitude_detrended_rad": [float(a) for a in amps_detrended],
             "power_history": power_history(t, energy, period_s, steady_from_s, max_periods)}
+
+
+def first_swing(t: np.ndarray, theta: np.ndarray) -> dict:
+    """Natural period and decay from the first swing of a released flap (before reflections return).
+
+    Period: twice the time between the first two zero crossings. Log decrement per cycle: twice
+    ln(|first extreme| / |second extreme|), the extremes being the release angle (or the first
+    peak) and the peak of the opposite sign after the first crossing; damping ratio from it.
+    """
+    sign = np.sign(theta)
+    cross_idx = np.nonzero(sign[:-1] * sign[1:] < 0)[0]
+    out: dict = {}
+    if len(cross_idx) < 2:
+        return out
+    tc = [float(t[i] + theta[i] / (theta[i] - theta[i + 1]) * (t[i + 1] - t[i])) for i in cross_idx[:2]]
+    a0 = float(np.max(np.abs(theta[:cross_idx[0] + 1])))
+    a1 = float(np.max(np.abs(theta[cross_idx[0] + 1:cross_idx[1] + 1])))
+    delta = 2 * math.log(a0 / a1)
+    out.update({"natural_period_s": 2 * (tc[1] - tc[0]), "zero_crossings_s": tc, "first_extremes_rad": [a0, a1],
+                "log_decrement": delta, "damping_ratio": delta / math.sqrt(4 * math.pi**2 + delta**2),
+                "analysis": "first swing: period = 2 x (second - first zero crossing); decrement from the first two extremes"})
+    return out

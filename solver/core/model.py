@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
-from .config import Config
-from .errors import ConfigError
+from ..config import Config
+from ..errors import ConfigError
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
-from .scene import KIND_FLUID, KIND_HINGED, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
+from ..scene.tank import KIND_FLUID, KIND_HINGED, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
 
 DDT_KINDS = {"none": DDT_NONE, "renormalized": DDT_RENORMALIZED, "fourtakas": DDT_FOURTAKAS, "molteni": DDT_MOLTENI}
 MAX_HARMONICS = 4

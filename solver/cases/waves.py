@@ -1,146 +1,11 @@
-"""Diagnostics of each validation case: what is sampled over time and what goes into the summary."""
+"""The wave-flume case: gauges and flaps sampled in time; wave height, wavelength, reflection, flap power."""
 
 from __future__ import annotations
 
-import math
-from pathlib import Path
-
 import numpy as np
 
-from . import wave_theory as wt
-
-DATA_DIR = Path(__file__).parent / "data"
-
-
-class CaseState:
-    """What a case has accumulated, as plain JSON for checkpoints: the attributes named in ``persistent``."""
-
-    persistent: tuple[str, ...] = ()
-
-    def state_dict(self) -> dict:
-        def plain(v):
-            if isinstance(v, np.ndarray):
-                return {"__array__": v.tolist()}
-            if isinstance(v, list):
-                return [plain(x) for x in v]
-            return v
-
-        return {k: plain(getattr(self, k)) for k in self.persistent}
-
-    def load_state_dict(self, d: dict) -> None:
-        def back(v):
-            if isinstance(v, dict) and "__array__" in v:
-                return np.array(v["__array__"])
-            if isinstance(v, list):
-                return [back(x) for x in v]
-            return v
-
-        for k in self.persistent:
-            setattr(self, k, back(d[k]))
-
-
-def martin_moyce_n2() -> np.ndarray:
-    """Martin & Moyce (1952) surge front, n^2 = 2: columns T = t sqrt(2g/a), Z = x_front / a."""
-    lines = (DATA_DIR / "martin_moyce_1952_n2.csv").read_text().splitlines()
-    rows = [ln.split(",") for ln in lines if ln.strip() and not ln.startswith("#") and not ln.startswith("T")]
-    return np.array(rows, dtype=float)
-
-
-class Hydrostatic(CaseState):
-    """Still water: pressure against rho0 g (d - z) below 3 dp, particle displacement after settling."""
-
-    persistent = ("ref_pos", "max_disp_dp", "last")
-
-    def __init__(self, model):
-        cfg, layout = model.config, model.layout
-        self.cfg = cfg
-        self.depth = layout.water_depth_m
-        self.dp = cfg.sph.dp
-        self.settle_s = cfg.settling.duration_s
-        self.ref_pos = None
-        self.max_disp_dp = 0.0
-        self.last = {}
-
-    def extra_sample_times(self) -> list[float]:
-        return [self.settle_s] if self.settle_s > 0 else []
-
-    def sample(self, t: float, sim) -> dict:
-        parts = sim.particles()
-        fluid = parts["kind"] == 0
-        pos = parts["pos"][fluid]
-        z = pos[:, 1]
-        rho0, g = self.cfg.sph.rho0_kg_m3, self.cfg.sph.gravity_m_s2
-        deep = z < self.depth - 3 * self.dp
-        ref = rho0 * g * self.depth
-        err = (parts["pressure"][fluid][deep] - rho0 * g * (self.depth - z[deep])) / ref
-        if self.ref_pos is None and t >= self.settle_s - 1e-12:
-            self.ref_pos = pos.copy()
-        disp = 0.0
-        if self.ref_pos is not None:
-            disp = float(np.max(np.linalg.norm(pos - self.ref_pos, axis=1))) / self.dp
-            self.max_disp_dp = max(self.max_disp_dp, disp)
-        speed = np.linalg.norm(parts["vel"][fluid], axis=1)
-        self.last = {"t_s": t, "pressure_error_max": float(np.max(np.abs(err))),
-                     "pressure_error_rms": float(np.sqrt(np.mean(err**2))), "max_displacement_dp": disp,
-                     "max_speed_m_s": float(speed.max()), "fluid_particles": int(fluid.sum())}
-        return self.last
-
-    def summary(self) -> dict:
-        return {"water_depth_m": self.depth, "settling_s": self.settle_s,
-                "pressure_error_max": self.last.get("pressure_error_max"),
-                "pressure_error_rms": self.last.get("pressure_error_rms"),
-                "max_displacement_after_settling_dp": self.max_disp_dp,
-                "max_speed_m_s": self.last.get("max_speed_m_s"),
-                "pressure_error_note": "|p - rho0 g (d - z)| / (rho0 g d) for fluid more than 3 dp below the surface, at the last sample"}
-
-
-class DamBreak(CaseState):
-    """Water column of width a against the left wall: surge-front position over time."""
-
-    persistent = ("front",)
-
-    def __init__(self, model):
-        cfg, layout = model.config, model.layout
-        self.cfg = cfg
-        self.a = layout.water_length_m
-        self.height = layout.water_depth_m
-        self.x0 = cfg.tank.x0_m
-        self.front: list[list[float]] = []
-
-    def extra_sample_times(self) -> list[float]:
-        return []
-
-    def sample(self, t: float, sim) -> dict:
-        parts = sim.particles()
-        fluid = (parts["kind"] == 0) & (parts["tank"] == 0)
-        x = parts["pos"][fluid, 0] - self.x0
-        front = float(np.max(x))
-        self.front.append([t, front])
-        g = self.cfg.sph.gravity_m_s2
-        return {"t_s": t, "front_x_m": front, "T": t * math.sqrt(2 * g / self.a), "Z": front / self.a}
-
-    def summary(self) -> dict:
-        out = {"column_width_m": self.a, "column_height_m": self.height, "front_positions": self.front,
-               "front_definition": "largest x of a fluid particle centre, from the wall face"}
-        if abs(self.height / self.a - 2.0) < 1e-6 and self.front:
-            out.update(compare_martin_moyce(np.array(self.front), self.a, self.cfg.sph.gravity_m_s2))
-        return out
-
-
-def compare_martin_moyce(front: np.ndarray, a: float, g: float, t_max: float = 2.6) -> dict:
-    """Relative error of Z against Martin & Moyce at their points with T <= t_max (interpolated in time)."""
-    ref = martin_moyce_n2()
-    ref = ref[ref[:, 0] <= t_max]
-    T = front[:, 0] * math.sqrt(2 * g / a)
-    Z = front[:, 1] / a
-    ok = ref[:, 0] <= T.max()
-    ref = ref[ok]
-    Zs = np.interp(ref[:, 0], T, Z)
-    rel = (Zs - ref[:, 1]) / ref[:, 1]
-    return {"martin_moyce": [{"T": float(r[0]), "Z_ref": float(r[1]), "Z_sph": float(z), "rel_error": float(e)}
-                             for r, z, e in zip(ref, Zs, rel)],
-            "martin_moyce_max_abs_rel_error": float(np.max(np.abs(rel))) if len(rel) else None}
-
+from ..flume import wave_theory as wt
+from .base import CaseState
 
 FLAP_FIELDS = ("angle_rad", "omega_rad_s", "torque_n_m", "energy_j", "pto_damping")
 
@@ -178,7 +43,7 @@ class Waves(CaseState):
         return []
 
     def sample(self, t: float, sim) -> dict:
-        from .wave_gauges import WaveGauges
+        from ..flume.gauges import WaveGauges
 
         if self._gauges is None:  # first sample (t = 0) fixes the rest column, or a resumed run brings it
             rest = None if self.rest_column is None else np.asarray(self.rest_column)[None, :]
@@ -207,7 +72,7 @@ class Waves(CaseState):
         return row
 
     def summary(self) -> dict:
-        from . import wave_analysis as wa
+        from ..flume import analysis as wa
 
         sc = self.scene
         out = {"wave_scene": sc.to_dict(),
@@ -269,7 +134,7 @@ class Waves(CaseState):
         A free second harmonic (first-order generation) beats with the bound one, so the 2 omega
         height oscillates along the tank; with second-order generation it stays near the Stokes value.
         """
-        from . import wave_analysis as wa
+        from ..flume import analysis as wa
 
         sc = self.scene
         T = sc.period_s
@@ -299,8 +164,8 @@ class Waves(CaseState):
 
     def _flap_summary(self, t) -> dict:
         """Power and capture factor over the last whole periods (at most 5) of the run."""
-        from . import wave_analysis as wa
-        from .flap_power import power_summary
+        from ..flume import analysis as wa
+        from ..bodies.flap_power import power_summary
 
         sc, T = self.scene, self.scene.period_s
         rows = np.array(self.flap_rows)
@@ -336,7 +201,7 @@ class Waves(CaseState):
     def _linear_theory(self, dampings) -> list | None:
         """Linear potential-flow reference (solver.flaps.linear_response) for each flap as if it were alone
         in the target wave, at its damping at the end of the run; None for a submerged flap."""
-        from .flaps import linear_response
+        from ..bodies.flaps import linear_response
 
         sc = self.scene
         refs = [linear_response(self.cfg.flaps, sc.depth_m, sc.height_m, sc.period_s, float(nu)) for nu in dampings]
@@ -345,7 +210,7 @@ class Waves(CaseState):
         return [{k: r[k] for k in ("theta_amplitude_rad", "mean_power_w", "capture_factor", "source")} for r in refs]
 
     def _irregular_summary(self, t, eta, eta_v, t_arrive) -> dict:
-        from .wave_analysis import spectral_height
+        from ..flume.analysis import spectral_height
 
         sc = self.scene
         window = t >= t_arrive
@@ -361,70 +226,3 @@ class Waves(CaseState):
                     "analysis_note": "Hm0 = 4 sqrt(m0) of the gauge periodogram; one realisation, so expect "
                                      "sampling scatter of several % on short records"})
         return out
-
-
-def first_swing(t: np.ndarray, theta: np.ndarray) -> dict:
-    """Natural period and decay from the first swing of a released flap (before reflections return).
-
-    Period: twice the time between the first two zero crossings. Log decrement per cycle: twice
-    ln(|first extreme| / |second extreme|), the extremes being the release angle (or the first
-    peak) and the peak of the opposite sign after the first crossing; damping ratio from it.
-    """
-    sign = np.sign(theta)
-    cross_idx = np.nonzero(sign[:-1] * sign[1:] < 0)[0]
-    out: dict = {}
-    if len(cross_idx) < 2:
-        return out
-    tc = [float(t[i] + theta[i] / (theta[i] - theta[i + 1]) * (t[i + 1] - t[i])) for i in cross_idx[:2]]
-    a0 = float(np.max(np.abs(theta[:cross_idx[0] + 1])))
-    a1 = float(np.max(np.abs(theta[cross_idx[0] + 1:cross_idx[1] + 1])))
-    delta = 2 * math.log(a0 / a1)
-    out.update({"natural_period_s": 2 * (tc[1] - tc[0]), "zero_crossings_s": tc, "first_extremes_rad": [a0, a1],
-                "log_decrement": delta, "damping_ratio": delta / math.sqrt(4 * math.pi**2 + delta**2),
-                "analysis": "first swing: period = 2 x (second - first zero crossing); decrement from the first two extremes"})
-    return out
-
-
-class FreeDecay(CaseState):
-    """Kicked flaps in still water: natural period and decay rate against the added-inertia estimate."""
-
-    persistent = ("rows",)
-
-    def __init__(self, model):
-        self.cfg = model.config
-        self.depth = model.layout.water_depth_m
-        self.rows: list[list[float]] = []  # t, then angle and rate of each flap (tank 0)
-
-    def extra_sample_times(self) -> list[float]:
-        return []
-
-    def sample(self, t: float, sim) -> dict:
-        fs = sim.flap_state()
-        self.rows.append([t] + [float(v) for v in fs["angle_rad"][0]] + [float(v) for v in fs["omega_rad_s"][0]])
-        row = {"t_s": t}
-        for i in range(sim.n_flaps):
-            row.update({f"theta_{i}_rad": float(fs["angle_rad"][0, i]), f"omega_{i}_rad_s": float(fs["omega_rad_s"][0, i]),
-                        f"torque_{i}_n_m": float(fs["torque_n_m"][0, i]), f"energy_{i}_j": float(fs["energy_j"][0, i])})
-        return row
-
-    def summary(self) -> dict:
-        from .flaps import free_decay_estimate
-
-        est = free_decay_estimate(self.cfg.flaps, self.depth)
-        rows = np.array(self.rows)
-        t, theta = rows[:, 0], rows[:, 1]
-        out = {"estimate": est, "water_depth_m": self.depth}
-        out.update(first_swing(t, theta))
-        below = np.nonzero(np.abs(theta) <= abs(theta[0]) / math.e)[0] if theta[0] != 0 else []
-        if len(below):  # how fast an overdamped flap creeps back
-            out["time_to_one_over_e_s"] = float(t[below[0]])
-            if est.get("creep_time_constant_s"):
-                out["creep_ratio_to_estimate"] = out["time_to_one_over_e_s"] / est["creep_time_constant_s"]
-        if "natural_period_s" in out and est["natural_period_s"] is not None:
-            out["period_ratio_to_estimate"] = out["natural_period_s"] / est["natural_period_s"]
-        if "natural_period_s" not in out:
-            out["note"] = "the angle did not cross zero twice: overdamped, or run longer"
-        return out
-
-
-CASES = {"hydrostatic": Hydrostatic, "dam_break": DamBreak, "waves": Waves, "free_decay": FreeDecay}

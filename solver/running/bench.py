@@ -13,7 +13,7 @@ from collections import defaultdict
 
 import warp as wp
 
-from .config import load_config
+from ..config import load_config
 
 
 def bench_config(target_particles: int, overrides: list[str] | None = None):
@@ -27,7 +27,7 @@ def bench_config(target_particles: int, overrides: list[str] | None = None):
 
 def run_bench(sizes: list[int], device: str | None, steps: int = 200, warmup_steps: int = 64,
               overrides: list[str] | None = None, profile: bool = False, log=print) -> list[dict]:
-    from .simulator import Simulator
+    from ..core.simulator import Simulator
 
     results = []
     for target in sizes:

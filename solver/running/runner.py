@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .cases import CASES
-from .config import Config
-from .errors import RunStopped, SimulationDiverged
+from ..cases import CASES
+from ..config import Config
+from ..errors import RunStopped, SimulationDiverged
 from . import output
 
 
@@ -32,11 +32,11 @@ def check_scene(cfg: Config) -> list[str]:
     layout that cannot be built raises its ConfigError before a run folder exists. Returns the
     warnings the run will carry (``warnings`` in its summary)."""
     if cfg.case == "waves":
-        from .wave_tank import resolve_wave_scene
+        from ..flume.wave_scene import resolve_wave_scene
 
         return list(resolve_wave_scene(cfg)[1].validity_warnings)
     if cfg.flaps.count:
-        from .scene import flap_hinges_m
+        from ..scene.tank import flap_hinges_m
 
         flap_hinges_m(cfg)
     return []
@@ -93,7 +93,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
     Returns the summary. A diverged run still writes its summary (``diverged: true`` and the
     reason) and then raises :class:`SimulationDiverged`.
     """
-    from .simulator import Simulator
+    from ..core.simulator import Simulator
 
     out_dir = Path(out_dir)
     t_setup = time.perf_counter()

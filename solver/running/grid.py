@@ -14,8 +14,8 @@ from pathlib import Path
 
 import yaml
 
-from .config import Config, load_config
-from .errors import ConfigError
+from ..config import Config, load_config
+from ..errors import ConfigError
 
 
 @dataclass(frozen=True)

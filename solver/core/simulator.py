@@ -17,8 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
-from .config import Config
-from .errors import SimulationDiverged
+from ..config import Config
+from ..errors import SimulationDiverged
 from .kernels import bodies, common, integrate, interactions, neighbours, tanks
 from .kernels.common import CLOCK_T, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE
 from .model import PARTICLE_FIELDS, Control, Model, ParticleArrays, State, build
@@ -90,7 +90,7 @@ class Simulator:
     def __init__(self, cfg: Config, device: str | None = None, use_graphs: bool = True):
         wave_scene = None
         if cfg.case == "waves":
-            from .wave_tank import resolve_wave_scene
+            from ..flume.wave_scene import resolve_wave_scene
 
             cfg, wave_scene = resolve_wave_scene(cfg)
         self.config = cfg

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import FlapsConfig
+from ..config import FlapsConfig
 
 FLAP_SHAPES_ORDER = ("rectangular", "cylindrical", "elliptical", "diamond")  # Table 3's order
 
@@ -192,8 +192,8 @@ def radiation_coefficients(hinge_height_m: float, depth_m: float, omega: float, 
     A = 2 rho sum_{j>=1} F_j^2 / (kappa_j N_j), B = 2 rho omega F_0^2 / (k_0 N_0); the radiated wave
     amplitude per side is a = omega^2 theta F_0 cosh(k_0 d) / (g k_0 N_0).
     """
-    from .wave_theory import wavenumber
-    from .wavemaker_second_order import depth_quadrature, evanescent_wavenumbers
+    from ..flume.wave_theory import wavenumber
+    from ..flume.wavemaker import depth_quadrature, evanescent_wavenumbers
 
     h = depth_m
     k0 = float(wavenumber(2 * math.pi / omega, h, g))
@@ -308,7 +308,7 @@ def linear_response(f: FlapsConfig, depth_m: float, height_m: float, period_s: f
     """
     if not surface_piercing(f, depth_m):
         return None
-    from .wave_theory import energy_flux, group_velocity
+    from ..flume.wave_theory import energy_flux, group_velocity
 
     rho, g = 1000.0, 9.81
     omega = 2 * math.pi / period_s

@@ -37,7 +37,7 @@ METRICS = (("mean_power_total_w", "P_e (W/m)", "linear_mean_power_total_w"),
 
 
 def linear_reference(s: dict) -> dict:
-    """The isolated-flap linear potential-flow values in a summary (solver.bodies.flaps.linear_response)."""
+    """The isolated-flap linear potential-flow values in a summary (solver.bodies.flap_theory.linear_response)."""
     ref = s.get("linear_theory_isolated_flap")
     if not ref:
         return {}

@@ -25,8 +25,9 @@ from solver.running import output  # noqa: E402
 from solver.bodies import flaps
 from solver.config import load_config  # noqa: E402
 from solver.errors import ConfigError, SimulationDiverged  # noqa: E402
-from solver.scene.tank import KIND_FLUID  # noqa: E402
+from solver.core.constants import KIND_FLUID  # noqa: E402
 from solver.core.simulator import Simulator  # noqa: E402
+from solver.scene.build import build_scene  # noqa: E402
 
 
 def scene(dp: float, angle: float, duration: float, seal: bool, length_m: float):
@@ -53,7 +54,7 @@ def wedge_and_density(sim: Simulator, cfg, theta: float) -> tuple[int, float]:
 
 def run(dp, angle, duration, seal, every, length_m, device):
     cfg = scene(dp, angle, duration, seal, length_m)
-    sim = Simulator(cfg, device=device)
+    sim = Simulator(build_scene(cfg), device=device)
     rows, diverged = [], None
     t = 0.0
     while t < duration - 1e-9:

@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from solver.running import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
 from solver.bodies.flap_power import angle_amplitudes, period_table  # noqa: E402
-from solver.flume.wave_scene import resolve_wave_scene  # noqa: E402
+from solver.scene.build import resolve_wave_scene  # noqa: E402
 
 
 def read_run(run: Path, flap: int) -> tuple[float, float, dict[str, np.ndarray]]:

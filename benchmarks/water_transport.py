@@ -26,7 +26,7 @@ from solver.bodies.flap_power import period_means  # noqa: E402
 from solver.core.kernels.integrate import T as CLOCK_T  # noqa: E402
 from solver.running.runner import CHECKPOINT, read_checkpoint  # noqa: E402
 from solver.scene.tank import build_tank  # noqa: E402
-from solver.flume.wave_scene import resolve_wave_scene  # noqa: E402
+from solver.scene.build import resolve_wave_scene  # noqa: E402
 
 
 def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.scene.tank import KIND_FLUID, KIND_HINGED, KIND_MOVING, KIND_WALL
+from solver.core.constants import KIND_FLUID, KIND_HINGED, KIND_MOVING, KIND_WALL
 
 _RAMP = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float)  # viridis stops
 _KIND_RGB = {KIND_WALL: (150, 150, 150), KIND_MOVING: (70, 70, 70), KIND_HINGED: (220, 40, 40)}

@@ -13,6 +13,7 @@ import warp as wp
 
 from solver import load_config
 from solver.core.simulator import PTO_DAMPING_MAX, Simulator
+from solver.scene.build import build_scene
 from solver.flume.gauges import WaveGauges
 
 from . import warm_start
@@ -59,8 +60,8 @@ class TankBatch:
 
         cfg = load_flap_config(config, overrides, tanks)
         dev = wp.get_device(device)
-        self.sim = Simulator(cfg, device=str(dev))
-        self.scene = scene = self.sim.model.wave_scene
+        self.sim = Simulator(build_scene(cfg), device=str(dev))
+        self.scene = scene = self.sim.scene.wave
         if wave_phase_obs and cfg.waves.kind != "regular":
             raise ValueError(f"wave_phase_obs needs regular waves, the config has waves.kind={cfg.waves.kind!r}")
         self.n_tanks, self.n_flaps = cfg.run.tanks, self.sim.n_flaps
@@ -77,7 +78,7 @@ class TankBatch:
         def one_tank_simulator():
             if self.n_tanks == 1:
                 return self.sim  # still at t = 0: warm it up here rather than build a second one
-            return Simulator(load_flap_config(config, overrides, 1), device=str(dev))
+            return Simulator(build_scene(load_flap_config(config, overrides, 1)), device=str(dev))
 
         cache = Path(cache_dir) if cache_dir is not None else warm_start.default_cache_dir()
         self.warm = warm_start.load_or_make(self.sim.config, "cuda" if dev.is_cuda else "cpu", int(warm_phases),

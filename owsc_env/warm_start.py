@@ -102,7 +102,7 @@ def load_or_make(resolved_config, device_kind: str, phases: int, warm_time_s: fl
         warm = _read(path, key)
     else:
         sim = make_simulator()
-        times = phase_times_s(sim.model.wave_scene, warm_time_s, phases)
+        times = phase_times_s(sim.scene.wave, warm_time_s, phases)
         snaps = []
         for t in times:
             sim.advance_to(float(t))

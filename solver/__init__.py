@@ -3,7 +3,7 @@
 from .config import Config, load_config
 from .errors import ConfigError, SimulationDiverged
 
-__all__ = ["Config", "load_config", "ConfigError", "SimulationDiverged", "Simulator"]
+__all__ = ["Config", "load_config", "ConfigError", "SimulationDiverged", "build_scene", "Simulator"]
 
 
 def __getattr__(name):
@@ -12,4 +12,8 @@ def __getattr__(name):
         from .core.simulator import Simulator
 
         return Simulator
+    if name == "build_scene":
+        from .scene.build import build_scene
+
+        return build_scene
     raise AttributeError(name)

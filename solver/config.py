@@ -19,6 +19,10 @@ import yaml
 
 from .errors import ConfigError
 
+# Water and gravity of the defaults (sph.rho0_kg_m3, sph.gravity_m_s2); the linear theory's reference values.
+RHO0_KG_M3 = 1000.0
+GRAVITY_M_S2 = 9.81
+
 
 def spec(default, unit: str = "-", doc: str = "", *, gt=None, ge=None, le=None, lt=None):
     """A config field: default value plus unit, meaning and numeric bounds for validation."""
@@ -50,8 +54,8 @@ class SphConfig:
     dp: float = spec(0.01, "m", "initial particle spacing", gt=0)
     coef_h: float = spec(1.3, "-", "smoothing length h = coef_h * sqrt(2) * dp (1.2 lets a square lattice rearrange in still water)", ge=0.8, le=2.0)
     coef_sound: float = spec(10.0, "-", "c0 = coef_sound * sqrt(g * water_depth_m)", gt=0)
-    rho0_kg_m3: float = spec(1000.0, "kg/m^3", "reference density", gt=0)
-    gravity_m_s2: float = spec(9.81, "m/s^2", "gravitational acceleration (acts along -z)", ge=0)
+    rho0_kg_m3: float = spec(RHO0_KG_M3, "kg/m^3", "reference density", gt=0)
+    gravity_m_s2: float = spec(GRAVITY_M_S2, "m/s^2", "gravitational acceleration (acts along -z)", ge=0)
     alpha_visc: float = spec(0.01, "-", "Monaghan artificial viscosity coefficient", ge=0)
     density_diffusion: Literal["renormalized", "fourtakas", "molteni", "none"] = spec(
         "renormalized", "-",

@@ -12,7 +12,7 @@ import pytest
 
 from solver.config import ConfigError, load_config
 from solver.running.runner import check_scene
-from solver.flume.wave_scene import resolve_wave_scene
+from solver.scene.build import resolve_wave_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = str(ROOT / "configs/tiny/single_flap.yaml")
@@ -135,6 +135,7 @@ def test_a_far_flap_that_grows_the_sized_tank_is_warned():
 def test_a_run_that_fails_to_start_leaves_no_folder(tmp_path, monkeypatch):
     from solver import cli
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     def broken(self, *args, **kwargs):
         raise RuntimeError("device lost")
@@ -186,6 +187,7 @@ def test_output_files_follow_the_umask(tmp_path, umask, mode):
 
 def test_a_batch_too_large_for_32_bit_ids_names_run_tanks():
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     with pytest.raises(ConfigError, match=r"run.tanks.*32-bit particle ids"):
-        Simulator(load_config(TINY, ["run.tanks=2000000"]), device="cpu")
+        Simulator(build_scene(load_config(TINY, ["run.tanks=2000000"])), device="cpu")

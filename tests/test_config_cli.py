@@ -92,6 +92,7 @@ def test_killed_run_resumes_to_the_same_result(tmp_path):
     """A run interrupted after a checkpoint and resumed ends exactly where an uninterrupted one does."""
     from solver.running.runner import CHECKPOINT, _write_checkpoint, run_case
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
     from solver.cases import CASES
     from solver.running import runner
     args = ["sph.dp=0.02", "run.duration_s=0.06", "run.output_interval_s=0.01", "run.progress=false"]
@@ -101,8 +102,8 @@ def test_killed_run_resumes_to_the_same_result(tmp_path):
     part = tmp_path / "part"
     part.mkdir()
     cfg = load_config("configs/validation/dam_break.yaml", args)
-    sim = Simulator(cfg, "cpu")
-    case = CASES[cfg.case](sim.model)
+    sim = Simulator(build_scene(cfg), "cpu")
+    case = CASES[cfg.case](sim.scene)
     import yaml
     (part / "config.yaml").write_text(yaml.safe_dump(sim.config.to_dict(), sort_keys=False))
     rows = [case.sample(0.0, sim)]
@@ -131,6 +132,7 @@ def test_sigterm_stops_at_a_checkpoint_and_resume_loses_nothing(tmp_path, monkey
     from solver.errors import RunStopped
     from solver.running.runner import CHECKPOINT, run_case
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     args = ["sph.dp=0.02", "run.duration_s=0.06", "run.output_interval_s=0.01", "run.progress=false"]
     whole = run_case(load_config("configs/validation/dam_break.yaml", args), tmp_path / "whole", device="cpu")

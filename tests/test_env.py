@@ -79,6 +79,7 @@ def test_reset_from_cache_equals_simulated_state(cache):
     whether the snapshots come from memory or from the npz on disk."""
     from solver import load_config
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     env = make(cache).unwrapped
     warm_start._MEMORY.clear()
@@ -87,7 +88,7 @@ def test_reset_from_cache_equals_simulated_state(cache):
     for e in (env, from_disk):
         seed = next(s for s in range(50) if e.reset(seed=s)[1]["warm_phase"] == 1)
         e.reset(seed=seed)
-    sim = Simulator(load_config(TINY, FAST["overrides"]), device="cpu")
+    sim = Simulator(build_scene(load_config(TINY, FAST["overrides"])), device="cpu")
     for t in env.tanks.warm.times_s:
         sim.advance_to(float(t))
     ref = sim.particles()

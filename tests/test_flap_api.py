@@ -5,13 +5,14 @@ import pytest
 
 from solver.config import load_config
 from solver.core.simulator import Simulator
+from solver.scene.build import build_scene
 
 TINY = ["run.duration_s=1.0", "run.tanks=2"]
 
 
 @pytest.fixture(scope="module")
 def sim():
-    return Simulator(load_config("configs/tiny/single_flap.yaml", TINY), device="cpu")
+    return Simulator(build_scene(load_config("configs/tiny/single_flap.yaml", TINY)), device="cpu")
 
 
 def test_dampings_per_tank_and_restore_reproduce_the_run(sim):
@@ -44,7 +45,7 @@ def test_bad_damping_is_refused(sim):
 def test_wave_gauges_read_every_tank(sim):
     from solver.flume.gauges import WaveGauges
 
-    fresh = Simulator(load_config("configs/tiny/single_flap.yaml", TINY), device="cpu")
+    fresh = Simulator(build_scene(load_config("configs/tiny/single_flap.yaml", TINY)), device="cpu")
     x0 = fresh.config.tank.x0_m
     gauges = WaveGauges(fresh, [x0 + 0.3, x0 + 0.6])
     still = gauges.read()

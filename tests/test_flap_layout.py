@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from solver.bodies import flaps
+from solver.bodies import flap_theory, flaps
 from solver.config import FlapsConfig, load_config
-from solver.scene.tank import KIND_FLUID, KIND_HINGED, KIND_WALL, build_tank
+from solver.core.constants import KIND_FLUID, KIND_HINGED, KIND_WALL
+from solver.scene.tank import build_tank
 
 BASE = ["case=free_decay", "tank.length_m=1.6", "tank.height_m=0.4", "tank.water_depth_m=0.2", "sph.dp=0.01",
         "flaps.count=1", "flaps.x_m=[0.8]", "flaps.hinge_height_m=0.05", "flaps.length_m=0.14", "flaps.thickness_m=0.06",
@@ -81,7 +82,7 @@ def test_turned_start_keeps_the_body_frame_and_clears_the_fluid():
 
 
 def test_light_flap_chatter_warning():
-    from solver.flume.wave_scene import resolve_wave_scene
+    from solver.scene.build import resolve_wave_scene
 
     _, tiny = resolve_wave_scene(load_config("configs/tiny/single_flap.yaml"))
     assert any("chatter number 0.58" in w for w in tiny.validity_warnings)  # chattered with nu = 0 on the CPU
@@ -96,7 +97,7 @@ def test_thin_flap_radiation_matches_biesel_and_energy():
     d = 0.5
     for kd in (0.5, 1.0, 2.0):
         omega = math.sqrt(9.81 * kd / d * math.tanh(kd))
-        r = flaps.radiation_coefficients(0.0, d, omega)
+        r = flap_theory.radiation_coefficients(0.0, d, omega)
         # Stroke at the still-water level S = 2 d theta; wave height H = 2 a.
         assert r["wave_amplitude_per_rad_m"] == pytest.approx(float(wt.flap_height_to_stroke(kd)) * d, rel=1e-6)
         T = 2 * math.pi / omega
@@ -109,15 +110,15 @@ def test_thin_flap_radiation_matches_biesel_and_energy():
 def test_tiny_flap_is_overdamped_by_radiation():
     # The tiny scene's flap (top at 95 % of the depth) radiates so strongly that linear theory
     # makes it overdamped: on the CPU it creeps back without crossing zero (docs/flaps.md).
-    est = flaps.free_decay_estimate(load_config("configs/tiny/single_flap.yaml").flaps, 0.2)
+    est = flap_theory.free_decay_estimate(load_config("configs/tiny/single_flap.yaml").flaps, 0.2)
     assert est["overdamped"] and est["damping_ratio"] > 1
 
 
 def test_creep_time_constant_solves_its_own_equation():
     f = FlapsConfig(count=1, shape="rectangular")
-    est = flaps.free_decay_estimate(f, 0.448)
+    est = flap_theory.free_decay_estimate(f, 0.448)
     sigma = 1.0 / est["creep_time_constant_s"]
-    rad = flaps.radiation_coefficients(f.hinge_height_m, 0.448, sigma)
+    rad = flap_theory.radiation_coefficients(f.hinge_height_m, 0.448, sigma)
     m = est["inertia_hinge_kg_m2"] + rad["added_inertia_kg_m2"]
     residual = m * sigma**2 - rad["radiation_damping_n_m_s"] * sigma + est["stiffness_n_m_rad"]
     assert abs(residual) < 1e-6 * est["stiffness_n_m_rad"]
@@ -136,19 +137,19 @@ def test_linear_response_is_bounded_by_half_the_flux_and_reaches_it_at_resonance
     cfg = load_config("configs/paper/wc4.yaml", ["flaps.count=1"])
     f, d, H, T = cfg.flaps, cfg.tank.water_depth_m, cfg.waves.height_m, cfg.waves.period_s
     for nu in (0.5, 5, 20, 40, 200):
-        r = flaps.linear_response(f, d, H, T, nu)
+        r = flap_theory.linear_response(f, d, H, T, nu)
         assert 0 < r["capture_factor"] <= 0.5
         omega = 2 * math.pi / T
         assert r["mean_power_w"] == pytest.approx(0.5 * nu * omega**2 * r["theta_amplitude_rad"] ** 2, rel=1e-12)
-    ref = flaps.linear_response(f, d, H, T, 20)
+    ref = flap_theory.linear_response(f, d, H, T, 20)
     assert ref["capture_factor_at_optimal_damping"] >= ref["capture_factor"]
     # Tune the flap's inertia to resonance at this period: the optimum is then nu = B and CF = 1/2.
     i_res = ref["stiffness_n_m_rad"] / (2 * math.pi / T) ** 2 - ref["added_inertia_kg_m2"]
     # (mass kept, so the stiffness C stays the same)
     tuned = dataclasses.replace(f, inertia_hinge_kg_m2=i_res, inertia_centre_kg_m2=0.0, mass_kg=flaps.properties(f).mass_kg)
     b = ref["radiation_damping_n_m_s"]
-    res = flaps.linear_response(tuned, d, H, T, b)
+    res = flap_theory.linear_response(tuned, d, H, T, b)
     assert res["capture_factor"] == pytest.approx(0.5, rel=1e-9)
     assert res["optimal_damping_n_m_s"] == pytest.approx(b, rel=1e-9)
     # A submerged flap is outside the thin-flap model.
-    assert flaps.linear_response(f, 0.538, H, T, 20) is None
+    assert flap_theory.linear_response(f, 0.538, H, T, 20) is None

@@ -3,7 +3,7 @@
 The tiny scene's flap (R = 0.06 m, l = 0.14 m, hinge 0.05 m, d = 0.2 m: fully submerged) starts
 turned by +/-0.1 rad and is held by a PTO of 1e4 N m s/rad (it moves < 1e-4 rad in 1 s). The
 buoyancy of the section then turns it back with tau = -rho g A s_b sin(theta0) = -0.576 N m/m
-(A, s_b from solver.bodies.flaps.hydrostatics). Measured when written, at dp = 0.02 m: -0.656 N m/m
+(A, s_b from solver.bodies.flap_theory.hydrostatics). Measured when written, at dp = 0.02 m: -0.656 N m/m
 (+14 %, std 0.03 over 0.4-1 s), exactly antisymmetric in theta0; at dp = 0.01 m (not in the
 suite, 4x the cost) -0.451 N m/m (-22 %, std 0.29: the start's pressure waves ring longer at
 finer dp). With the hinge seal (default since) at dp = 0.02 m: -0.682 N m/m (+18 %); counting the
@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from solver.bodies import flaps
+from solver.bodies import flap_theory
 from solver.config import load_config
 from solver.running.runner import run_case
 
@@ -43,7 +43,7 @@ def held_torque(tmp_path, theta0):
 def test_held_flap_feels_the_buoyancy_moment(tmp_path):
     up, cfg = held_torque(tmp_path, 0.1)
     down, _ = held_torque(tmp_path, -0.1)
-    hs = flaps.hydrostatics(cfg.flaps, 0.2)
+    hs = flap_theory.hydrostatics(cfg.flaps, 0.2)
     expected = -1000 * 9.81 * hs["submerged_area_m2"] * hs["buoyancy_centre_m"] * math.sin(0.1)
     assert up < 0 < down  # restoring
     assert up == pytest.approx(expected, rel=0.25)

@@ -30,10 +30,11 @@ def test_tank_far_from_origin_behaves_like_tank_at_origin():
     20 m (1.9e-6 m): float32 coordinates would freeze or quantise that motion.
     """
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     steps = []
     for x0 in (0.0, 20.0):
-        sim = Simulator(hydrostatic(f"tank.x0_m={x0}", "settling.duration_s=0.3"), "cpu")
+        sim = Simulator(build_scene(hydrostatic(f"tank.x0_m={x0}", "settling.duration_s=0.3")), "cpu")
         sim.advance_to(0.3)
         start = sim.particles()["pos"].copy()
         sim.advance_to(0.32)
@@ -51,9 +52,10 @@ def test_gauges_read_still_water():
     """Both gauge readings of a still tank: the C = 1/2 surface at the depth, the column integral = depth."""
     from solver.flume.gauges import surface_from_colour
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     cfg = hydrostatic("settling.duration_s=0.2", "run.duration_s=0.5")
-    sim = Simulator(cfg, "cpu")
+    sim = Simulator(build_scene(cfg), "cpu")
     d, dp = sim.model.layout.water_depth_m, cfg.sph.dp
     xs = [0.1, 0.2, 0.3]
     for t in (0.0, 0.3):

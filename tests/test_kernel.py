@@ -7,7 +7,7 @@ import warp as wp
 from solver.config import load_config
 from solver.core.kernels.common import SphParams, eos_pressure, wendland_grad_factor, wendland_w
 from solver.core.model import make_params
-from solver.scene.tank import hydrostatic_density
+from solver.core.layout import hydrostatic_density
 
 
 @wp.kernel

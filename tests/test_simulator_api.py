@@ -6,21 +6,22 @@ import numpy as np
 import pytest
 
 from solver.core.simulator import Simulator
+from solver.scene.build import build_scene
 from helpers import dam_break
 
 SMALL = ["sph.dp=0.02", "run.duration_s=0.1"]
 
 
 def test_advance_hits_end_times_exactly():
-    sim = Simulator(dam_break(*SMALL), "cpu")
+    sim = Simulator(build_scene(dam_break(*SMALL)), "cpu")
     for t in (0.0123, 0.02, 0.0371):
         sim.advance_to(t)
         assert sim.time_s == t
 
 
 def test_batched_tanks_match_a_single_tank():
-    one = Simulator(dam_break(*SMALL), "cpu")
-    two = Simulator(dam_break(*SMALL, "run.tanks=2"), "cpu")
+    one = Simulator(build_scene(dam_break(*SMALL)), "cpu")
+    two = Simulator(build_scene(dam_break(*SMALL, "run.tanks=2")), "cpu")
     one.advance_to(0.05)
     two.advance_to(0.05)
     assert one.steps == two.steps
@@ -35,7 +36,7 @@ def test_batched_tanks_match_a_single_tank():
 
 
 def test_save_and_restore_reproduce_the_run():
-    sim = Simulator(dam_break(*SMALL), "cpu")
+    sim = Simulator(build_scene(dam_break(*SMALL)), "cpu")
     sim.advance_to(0.02)
     snap = sim.save_state()
     sim.advance_to(0.04)
@@ -52,7 +53,7 @@ def test_piston_wall_follows_its_prescribed_motion():
     amp, period = 0.02, 0.5
     cfg = dam_break(*SMALL, "paddle.kind=piston", f"paddle.amplitude={amp}", f"paddle.period_s={period}",
                     "paddle.ramp_s=0.0")
-    sim = Simulator(cfg, "cpu")
+    sim = Simulator(build_scene(cfg), "cpu")
     rest = sim.particles()["pos"].copy()
     moving = sim.particles()["kind"] == 2
     assert moving.sum() > 0
@@ -72,7 +73,7 @@ def test_flap_wall_rotates_about_its_hinge():
     amp = 0.1
     cfg = dam_break(*SMALL, "paddle.kind=flap", f"paddle.amplitude={amp}", "paddle.period_s=0.4",
                     "paddle.hinge_z_m=0.05")
-    sim = Simulator(cfg, "cpu")
+    sim = Simulator(build_scene(cfg), "cpu")
     rest = sim.particles()["pos"].copy()
     moving = sim.particles()["kind"] == 2
     sim.advance_to(0.1)
@@ -89,7 +90,7 @@ def test_flap_wall_rotates_about_its_hinge():
 def test_verlet_and_symplectic_agree_on_the_early_collapse():
     fronts = {}
     for integ in ("symplectic", "verlet"):
-        sim = Simulator(dam_break(*SMALL, f"sph.integrator={integ}"), "cpu")
+        sim = Simulator(build_scene(dam_break(*SMALL, f"sph.integrator={integ}")), "cpu")
         sim.advance_to(0.1)
         parts = sim.particles()
         fronts[integ] = parts["pos"][parts["kind"] == 0, 0].max()

@@ -4,13 +4,14 @@ import pytest
 
 from solver.errors import SimulationDiverged
 from solver.core.simulator import Simulator
+from solver.scene.build import build_scene
 from helpers import dam_break, hydrostatic
 
 SHORT_DAM = ["sph.dp=0.01", "run.duration_s=0.2", "run.output_interval_s=0.02"]
 
 
 def _run(cfg, t_end):
-    sim = Simulator(cfg, "cpu")
+    sim = Simulator(build_scene(cfg), "cpu")
     sim.advance_to(t_end)
     return sim
 
@@ -41,7 +42,7 @@ def test_density_diffusion_off_lets_pressure_noise_grow():
     from solver.cases.validation import Hydrostatic
 
     def pressure_error(sim, cfg):
-        return Hydrostatic(sim.model).sample(sim.time_s, sim)["pressure_error_max"]
+        return Hydrostatic(sim.scene).sample(sim.time_s, sim)["pressure_error_max"]
 
     cfg_off = hydrostatic("sph.density_diffusion=none", "settling.duration_s=0.0", "run.duration_s=1.5")
     cfg_on = hydrostatic("settling.duration_s=0.0", "run.duration_s=1.5")

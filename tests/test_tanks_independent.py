@@ -9,13 +9,14 @@ import pytest
 
 from solver import load_config
 from solver.core.simulator import Simulator
+from solver.scene.build import build_scene
 
 TINY = "configs/tiny/single_flap.yaml"
 DAMPINGS = [0.2, 0.5, 1.0, 3.0]  # N m s/rad per m, one per tank: the tanks take different time steps
 
 
 def make(tanks: int, block_steps: int = 8) -> Simulator:
-    return Simulator(load_config(TINY, [f"run.tanks={tanks}", f"run.block_steps={block_steps}"]), device="cpu")
+    return Simulator(build_scene(load_config(TINY, [f"run.tanks={tanks}", f"run.block_steps={block_steps}"])), device="cpu")
 
 
 def tank_state(sim: Simulator, tank: int) -> dict:
@@ -148,7 +149,7 @@ def test_set_pto_damping_refuses_values_the_control_array_cannot_hold_and_wrong_
 
 def test_restore_refuses_a_snapshot_of_another_scene():
     sim = make(1)
-    other = Simulator(load_config(TINY, ["sph.dp=0.015"]), device="cpu")
+    other = Simulator(build_scene(load_config(TINY, ["sph.dp=0.015"])), device="cpu")
     with pytest.raises(ValueError, match="another scene"):
         sim.restore_tank(0, other.save_tank(0))
     with pytest.raises(ValueError, match=r"tank must be an integer in \[0, 1\)"):

@@ -6,7 +6,7 @@ import pytest
 
 from solver.flume import wave_theory as wt
 from solver.config import ConfigError, load_config
-from solver.flume.wave_scene import resolve_wave_scene
+from solver.scene.build import resolve_wave_scene
 
 
 def test_paper_configs_are_sized_to_their_waves():
@@ -69,16 +69,17 @@ def test_jonswap_paddle_signal_reproduces_the_sea():
 def test_jonswap_paddle_runs_on_the_cpu():
     """Smoke run: a 64-component flap signal drives the paddle particles (no divergence, motion follows)."""
     from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     cfg = load_config(None, ["case=waves", "waves.kind=jonswap", "tank.water_depth_m=0.2", "waves.height_m=0.03",
                              "waves.period_s=0.8", "waves.order=1", "waves.ramp_periods=0", "sph.dp=0.025",
                              "waves.structure_distance_wavelengths=1.0", "run.duration_s=0.3"])
-    sim = Simulator(cfg, "cpu")
+    sim = Simulator(build_scene(cfg), "cpu")
     assert sim.control.amp.shape[1] == 64
     rest = sim.particles()["pos"].copy()
     moving = sim.particles()["kind"] == 2
     sim.advance_to(0.3)
-    sc = sim.model.wave_scene
+    sc = sim.scene.wave
     import numpy as np
 
     theta = sum(a * np.sin(w * 0.3 + p) for a, w, p in zip(sc.paddle_amplitudes, sc.paddle_omegas_rad_s, sc.paddle_phases_rad))

@@ -15,9 +15,9 @@ class FreeDecay(CaseState):
 
     persistent = ("rows",)
 
-    def __init__(self, model):
-        self.cfg = model.config
-        self.depth = model.layout.water_depth_m
+    def __init__(self, scene):
+        self.cfg = scene.config
+        self.depth = scene.layout.water_depth_m
         self.rows: list[list[float]] = []  # t, then angle and rate of each flap (tank 0)
 
     def extra_sample_times(self) -> list[float]:
@@ -33,7 +33,7 @@ class FreeDecay(CaseState):
         return row
 
     def summary(self) -> dict:
-        from ..bodies.flaps import free_decay_estimate
+        from ..bodies.flap_theory import free_decay_estimate
 
         est = free_decay_estimate(self.cfg.flaps, self.depth)
         rows = np.array(self.rows)

@@ -24,8 +24,8 @@ class Hydrostatic(CaseState):
 
     persistent = ("ref_pos", "max_disp_dp", "last")
 
-    def __init__(self, model):
-        cfg, layout = model.config, model.layout
+    def __init__(self, scene):
+        cfg, layout = scene.config, scene.layout
         self.cfg = cfg
         self.depth = layout.water_depth_m
         self.dp = cfg.sph.dp
@@ -72,8 +72,8 @@ class DamBreak(CaseState):
 
     persistent = ("front",)
 
-    def __init__(self, model):
-        cfg, layout = model.config, model.layout
+    def __init__(self, scene):
+        cfg, layout = scene.config, scene.layout
         self.cfg = cfg
         self.a = layout.water_length_m
         self.height = layout.water_depth_m

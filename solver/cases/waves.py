@@ -21,10 +21,10 @@ class Waves(CaseState):
 
     persistent = ("t", "eta", "eta_volume", "rest_column", "profile_eta", "profile_volume", "flap_rows")
 
-    def __init__(self, model):
-        self.cfg = model.config
-        self.scene = model.wave_scene
-        self.depth = model.layout.water_depth_m
+    def __init__(self, scene):
+        self.cfg = scene.config
+        self.scene = scene.wave
+        self.depth = scene.layout.water_depth_m
         self.x0 = self.cfg.tank.x0_m
         self.gauges = [self.x0 + x for x in self.scene.gauges_x_m]
         self.n_main = len(self.gauges)
@@ -199,9 +199,9 @@ class Waves(CaseState):
         return out
 
     def _linear_theory(self, dampings) -> list | None:
-        """Linear potential-flow reference (solver.flaps.linear_response) for each flap as if it were alone
+        """Linear potential-flow reference (solver.bodies.flap_theory.linear_response) for each flap as if it were alone
         in the target wave, at its damping at the end of the run; None for a submerged flap."""
-        from ..bodies.flaps import linear_response
+        from ..bodies.flap_theory import linear_response
 
         sc = self.scene
         refs = [linear_response(self.cfg.flaps, sc.depth_m, sc.height_m, sc.period_s, float(nu)) for nu in dampings]

@@ -16,7 +16,8 @@ import warp as wp
 from ..config import Config
 from ..errors import ConfigError
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
-from ..scene.tank import KIND_FLUID, KIND_HINGED, MOTION_HINGED, TankLayout, build_tank, sound_speed_m_s
+from .constants import EOS_GAMMA, KIND_FLUID, KIND_HINGED, MOTION_HINGED, smoothing_length, sound_speed_m_s
+from .layout import TankLayout
 
 DDT_KINDS = {"none": DDT_NONE, "renormalized": DDT_RENORMALIZED, "fourtakas": DDT_FOURTAKAS, "molteni": DDT_MOLTENI}
 MAX_HARMONICS = 4
@@ -34,8 +35,7 @@ class Model:
     h: float
     c0: float
     dt_ref: float  # acoustic time step CFL h / c0 (s)
-    layout: TankLayout  # tank 0's layout (host copy)
-    wave_scene: object  # solver.wave_tank.WaveScene of a waves case, else None
+    layout: TankLayout  # one tank's layout (host copy; every tank of the batch is a copy of it)
     # per particle, original order
     world: wp.array
     body_of: wp.array
@@ -143,14 +143,14 @@ class Control:
 def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     s = cfg.sph
     dp = s.dp
-    h = s.coef_h * math.sqrt(2.0) * dp
-    c0 = sound_speed_m_s(cfg)
+    h = smoothing_length(dp, s.coef_h)
+    c0 = sound_speed_m_s(s.coef_sound, s.gravity_m_s2, cfg.tank.water_depth_m)
     p = SphParams()
     p.h = h
     p.inv_h = 1.0 / h
     p.support2 = 4.0 * h * h
     p.rho0 = s.rho0_kg_m3
-    p.eos_b = c0 * c0 * s.rho0_kg_m3 / 7.0
+    p.eos_b = c0 * c0 * s.rho0_kg_m3 / EOS_GAMMA
     p.c0 = c0
     p.kernel_norm = 7.0 / (4.0 * math.pi * h * h)
     p.grad_factor = -5.0 * p.kernel_norm / (h * h)
@@ -179,13 +179,12 @@ def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     return p
 
 
-def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Control]:
-    """Lays out ``cfg.run.tanks`` copies of the configured tank and puts them on ``device``."""
+def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Control]:
+    """Puts ``cfg.run.tanks`` copies of the tank laid out in ``lay`` on ``device`` (``cfg``: the resolved config)."""
     device = wp.get_device(device)
-    lay = build_tank(cfg, wave_scene)
     n_tanks = cfg.run.tanks
     npt = len(lay.pos)
-    h = cfg.sph.coef_h * math.sqrt(2.0) * cfg.sph.dp
+    h = smoothing_length(cfg.sph.dp, cfg.sph.coef_h)
     cell = 2.0 * h
     ncx = int(math.ceil((lay.grid_hi[0] - lay.grid_lo[0]) / cell))
     ncz = int(math.ceil((lay.grid_hi[1] - lay.grid_lo[1]) / cell))
@@ -232,7 +231,7 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
             phs[w * nb + b, :k] = body.phases_rad
             ramp[w * nb + b] = body.ramp_s
 
-    # A hinged body's particles are one contiguous block of ids (solver.scene lays each flap out at once);
+    # A hinged body's particles are one contiguous block of ids (solver.scene.tank lays each flap out at once);
     # tank w's copy of it is offset by w n_per_tank.
     one_tank = np.zeros((nb, 2), np.int64)
     for b in range(nb):
@@ -253,7 +252,7 @@ def build(cfg: Config, device=None, wave_scene=None) -> tuple[Model, State, Cont
     model = Model(
         config=cfg, device=dev, params=params, n_tanks=n_tanks, n_per_tank=npt,
         n_fluid_per_tank=int(np.sum(lay.kind == KIND_FLUID)), dp=cfg.sph.dp, h=h, c0=params.c0,
-        dt_ref=cfg.sph.cfl * h / params.c0, layout=lay, wave_scene=wave_scene,
+        dt_ref=cfg.sph.cfl * h / params.c0, layout=lay,
         world=wp.array(world, wp.int32, device=dev), body_of=wp.array(body_of, wp.int32, device=dev),
         ref_pos=wp.array(pos, wp.vec2d, device=dev),  # body frame of body particles (angle 0)
         grid_origin=wp.array(origin, wp.vec2d, device=dev), bounds=wp.array(bounds, wp.vec4d, device=dev),

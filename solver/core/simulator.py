@@ -87,14 +87,14 @@ def _copy_rows(dst: wp.array, dst_row: int, src: wp.array, src_row: int, rows: i
 class Simulator:
     """A batch of SPH tanks of one scene on one Warp device; each tank has its own clock."""
 
-    def __init__(self, cfg: Config, device: str | None = None, use_graphs: bool = True):
-        wave_scene = None
-        if cfg.case == "waves":
-            from ..flume.wave_scene import resolve_wave_scene
-
-            cfg, wave_scene = resolve_wave_scene(cfg)
-        self.config = cfg
-        self.model, self.state, self.control = build(cfg, device, wave_scene)
+    def __init__(self, scene, device: str | None = None, use_graphs: bool = True):
+        """``scene``: what ``solver.scene.build.build_scene(cfg)`` built (its ``config`` and ``layout`` are used)."""
+        if isinstance(scene, Config) or not (hasattr(scene, "config") and hasattr(scene, "layout")):
+            raise TypeError("Simulator takes a built scene, Simulator(build_scene(cfg), device) "
+                            f"(solver.build_scene), not {type(scene).__name__}")
+        self.scene = scene
+        self.config = cfg = scene.config
+        self.model, self.state, self.control = build(cfg, scene.layout, device)
         self.ws = Workspace.create(self.model)
         self._stepper = STEPPERS[cfg.sph.integrator]
         self.block_steps = cfg.run.block_steps

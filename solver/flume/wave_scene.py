@@ -1,7 +1,9 @@
-"""Wave-tank scene resolution: from (H, T, d) to tank length, dp, paddle motion, damping zone, gauges.
+"""Wave-flume sizing: from (H, T, d) to tank length, dp, paddle motion, damping zone, gauges.
 
-``resolve_wave_scene`` fills in what a ``case: waves`` config leaves to the builder and returns
-the resolved config together with a :class:`WaveScene` that says what was chosen and why.
+``size_wave_scene`` fills in what a ``case: waves`` config leaves to the builder and returns the
+resolved config together with a :class:`WaveScene` that says what was chosen and why; the structure
+positions it places are numbers along the flume (what stands there is ``solver.scene``'s business,
+which also checks the flaps against the flume: ``solver.scene.build.resolve_wave_scene``).
 Positions are measured from the paddle's rest face (x = tank.x0_m).
 """
 
@@ -61,7 +63,8 @@ def _replace(cfg: Config, **sections) -> Config:
     return out
 
 
-def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
+def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
+    """The resolved config and the wave scene; the gauges are checked by :func:`check_gauges`."""
     w, d = cfg.waves, cfg.tank.water_depth_m
     g = cfg.sph.gravity_m_s2
     H, T = w.height_m, w.period_s
@@ -169,13 +172,6 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         generation = "first-order piston (Biesel transfer function)"
 
     warnings_list = list(validity.warnings) + notes
-    if f.count:
-        from ..bodies.flaps import CHATTER_LIMIT, chatter_number
-
-        chi = chatter_number(f, dp, cfg.sph.coef_h, cfg.sph.cfl, cfg.sph.rho0_kg_m3)
-        if chi > CHATTER_LIMIT:
-            warnings_list.append(f"flap chatter number {chi:.2f} > {CHATTER_LIMIT}: this light flap may chatter "
-                                 "when the PTO damping is 0 (finer dp or a heavier flap lowers it; docs/flaps.md)")
     height = max(cfg.tank.height_m, d + 3 * H)
     resolved = _replace(
         cfg,
@@ -199,20 +195,13 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         paddle_omegas_rad_s=omegas, ramp_s=w.ramp_periods * T,
         paddle_phases_rad=phases if phases is not None else [0.0] * len(amps), generation=generation,
         validity_warnings=warnings_list)
-    if f.count:
-        from ..bodies.flaps import footprint_half_width
-        from ..scene.tank import flap_hinges_m
+    return resolved, scene
 
-        flap_hinges_m(resolved, scene)  # a flap outside the tank is named before the gauges placed from it
-        for i, xf in enumerate(scene.flaps_x_m):
-            zone = f"the damping zone (from {damp_start:.3f} m, waves.damping_length_wavelengths = {w.damping_length_wavelengths:g} L)"
-            if xf >= damp_start:  # the fluid round it is relaxed to rest: it would measure the damping
-                field = f"flaps.x_m[{i}]" if f.x_m is not None else "flaps.spacing_wavelengths"
-                raise ConfigError(field, f"flap {i} at x = {xf:.3f} m stands in {zone}, where the fluid is brought "
-                                         "to rest; move it ahead of the zone or shorten the zone")
-            if xf + footprint_half_width(f) > damp_start:
-                scene.validity_warnings.append(f"flap {i} at x = {xf:.3f} m reaches into {zone}: the waves it meets are "
-                                     "damped, so its power is not that of the target wave")
+
+def check_gauges(cfg: Config, scene: WaveScene) -> None:
+    """Raises ConfigError naming the field that placed a gauge outside the tank."""
+    w, f = cfg.waves, cfg.flaps
+    gauges, length, L = scene.gauges_x_m, scene.tank_length_m, scene.wavelength_m
     for i, xg in enumerate(gauges):
         if not 0 < xg < length:
             if w.gauges_x_m is not None:
@@ -227,4 +216,3 @@ def resolve_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
                 where = f"the gauges stand from the structure position to L/4 = {0.25 * L:.3f} m after it"
             raise ConfigError(field, f"a wave gauge placed from it would lie at {xg:.3f} m, outside the {length:.3f} m "
                                      f"tank ({where}); change it, or place the gauges with waves.gauges_x_m")
-    return resolved, scene

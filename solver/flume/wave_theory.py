@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-G = 9.81
+from ..config import GRAVITY_M_S2, RHO0_KG_M3
 
 
-def wavenumber(period_s, depth_m, g: float = G):
+def wavenumber(period_s, depth_m, g: float = GRAVITY_M_S2):
     """k (rad/m) solving omega^2 = g k tanh(k d), by Newton iteration from the Fenton-McKee guess."""
     period_s = np.asarray(period_s, dtype=float)
     depth_m = np.asarray(depth_m, dtype=float)
@@ -36,15 +36,15 @@ def wavenumber(period_s, depth_m, g: float = G):
     return k
 
 
-def wavelength(period_s, depth_m, g: float = G):
+def wavelength(period_s, depth_m, g: float = GRAVITY_M_S2):
     return 2 * np.pi / wavenumber(period_s, depth_m, g)
 
 
-def celerity(period_s, depth_m, g: float = G):
+def celerity(period_s, depth_m, g: float = GRAVITY_M_S2):
     return wavelength(period_s, depth_m, g) / np.asarray(period_s, dtype=float)
 
 
-def group_velocity(period_s, depth_m, g: float = G):
+def group_velocity(period_s, depth_m, g: float = GRAVITY_M_S2):
     k = wavenumber(period_s, depth_m, g)
     kd = k * np.asarray(depth_m, dtype=float)
     return celerity(period_s, depth_m, g) / 2 * (1 + 2 * kd / np.sinh(2 * kd))
@@ -62,7 +62,7 @@ def flap_height_to_stroke(kd):
     return 4 * np.sinh(kd) / kd * (kd * np.sinh(kd) - np.cosh(kd) + 1) / (np.sinh(2 * kd) + 2 * kd)
 
 
-def energy_flux(height_m, period_s, depth_m, rho: float = 1000.0, g: float = G):
+def energy_flux(height_m, period_s, depth_m, rho: float = RHO0_KG_M3, g: float = GRAVITY_M_S2):
     """E_i C_g of the paper's eq. (17) (W per m of crest): rho g H^2 omega / (16 k) (1 + 2kd / sinh 2kd)."""
     k = wavenumber(period_s, depth_m, g)
     omega = 2 * np.pi / np.asarray(period_s, dtype=float)
@@ -70,7 +70,7 @@ def energy_flux(height_m, period_s, depth_m, rho: float = 1000.0, g: float = G):
     return rho * g * np.asarray(height_m, dtype=float) ** 2 * omega / (16 * k) * (1 + 2 * kd / np.sinh(2 * kd))
 
 
-def stokes2_elevation(x_m, t_s, height_m, period_s, depth_m, g: float = G):
+def stokes2_elevation(x_m, t_s, height_m, period_s, depth_m, g: float = GRAVITY_M_S2):
     """Stokes second-order free surface eta(x, t) (m) of a regular wave travelling towards +x."""
     k = wavenumber(period_s, depth_m, g)
     kd = k * depth_m
@@ -79,7 +79,7 @@ def stokes2_elevation(x_m, t_s, height_m, period_s, depth_m, g: float = G):
     return height_m / 2 * np.cos(theta) + a2 * np.cos(2 * theta)
 
 
-def madsen_piston_second_order(height_m, period_s, depth_m, g: float = G) -> tuple[float, float]:
+def madsen_piston_second_order(height_m, period_s, depth_m, g: float = GRAVITY_M_S2) -> tuple[float, float]:
     """Piston motion X(t) = S/2 sin(wt) + S2/2 sin(2wt) of Madsen (1971): returns (S, S2) in m.
 
     The second harmonic cancels the spurious free second-order wave of a sinusoidal paddle.
@@ -92,7 +92,7 @@ def madsen_piston_second_order(height_m, period_s, depth_m, g: float = G) -> tup
     return stroke, 2 * s2_half
 
 
-def stokes_wavelength(height_m, period_s, depth_m, g: float = G, closed_flume: bool = True) -> float:
+def stokes_wavelength(height_m, period_s, depth_m, g: float = GRAVITY_M_S2, closed_flume: bool = True) -> float:
     """Wavelength (m) with the amplitude dispersion of Stokes theory to O((ka)^2), Fenton (1985).
 
     c sqrt(k/g) = C0 + (ka)^2 C2 with C0 = sqrt(tanh kd), C2 = C0 (2 + 7 S^2) / (4 (1 - S)^2),
@@ -128,7 +128,7 @@ class WaveValidity:
 URSELL_STOKES2_LIMIT = 26.0  # beyond this, second-order Stokes theory is not valid (Hedges 1995)
 
 
-def check_validity(height_m, period_s, depth_m, g: float = G, warn: bool = True) -> WaveValidity:
+def check_validity(height_m, period_s, depth_m, g: float = GRAVITY_M_S2, warn: bool = True) -> WaveValidity:
     """Breaking by steepness (Miche) or depth (H/d > 0.78), and the Ursell number of Stokes theory."""
     k = float(wavenumber(period_s, depth_m, g))
     L = 2 * math.pi / k

@@ -32,10 +32,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .wave_theory import G, wavenumber
+from ..config import GRAVITY_M_S2
+from .wave_theory import wavenumber
 
 
-def evanescent_wavenumbers(omega: float, depth_m: float, n: int, g: float = G) -> np.ndarray:
+def evanescent_wavenumbers(omega: float, depth_m: float, n: int, g: float = GRAVITY_M_S2) -> np.ndarray:
     """kappa_j (1/m), j = 1..n, roots of omega^2 = -g kappa tan(kappa h), one in each ((j - 1/2) pi/h, j pi/h)."""
     h = depth_m
     out = np.empty(n)
@@ -86,7 +87,7 @@ class SecondOrderStroke:
 
 
 def second_order_stroke(height_m: float, period_s: float, depth_m: float, paddle: str,
-                        local_modes: int = 200, projection: str = "mode", g: float = G,
+                        local_modes: int = 200, projection: str = "mode", g: float = GRAVITY_M_S2,
                         quadrature_points: int | None = None) -> SecondOrderStroke:
     """First- and second-order paddle motion for a regular wave of height H (see the module docstring).
 

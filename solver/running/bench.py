@@ -28,11 +28,12 @@ def bench_config(target_particles: int, overrides: list[str] | None = None):
 def run_bench(sizes: list[int], device: str | None, steps: int = 200, warmup_steps: int = 64,
               overrides: list[str] | None = None, profile: bool = False, log=print) -> list[dict]:
     from ..core.simulator import Simulator
+    from ..scene.build import build_scene
 
     results = []
     for target in sizes:
         cfg = bench_config(target, overrides)
-        sim = Simulator(cfg, device)
+        sim = Simulator(build_scene(cfg), device)
         sim.advance_steps(warmup_steps)  # compiles, captures the graph, leaves the t = 0 transient
         s0, t0 = sim.steps, time.perf_counter()
         sim.advance_steps(steps)

@@ -32,7 +32,7 @@ def check_scene(cfg: Config) -> list[str]:
     layout that cannot be built raises its ConfigError before a run folder exists. Returns the
     warnings the run will carry (``warnings`` in its summary)."""
     if cfg.case == "waves":
-        from ..flume.wave_scene import resolve_wave_scene
+        from ..scene.build import resolve_wave_scene
 
         return list(resolve_wave_scene(cfg)[1].validity_warnings)
     if cfg.flaps.count:
@@ -94,13 +94,15 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
     reason) and then raises :class:`SimulationDiverged`.
     """
     from ..core.simulator import Simulator
+    from ..scene.build import build_scene
 
     out_dir = Path(out_dir)
     t_setup = time.perf_counter()
-    sim = Simulator(cfg, device)
+    scene = build_scene(cfg)
+    sim = Simulator(scene, device)
     setup_s = time.perf_counter() - t_setup
-    cfg = sim.config  # as resolved by the scene builder (waves: tank length, dp, paddle motion)
-    case = CASES[cfg.case](sim.model)
+    cfg = scene.config  # as resolved by the scene builder (waves: tank length, dp, paddle motion)
+    case = CASES[cfg.case](scene)
     times = sample_times(cfg, case.extra_sample_times())
     if resume:
         if not (out_dir / CHECKPOINT).is_file():
@@ -179,7 +181,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
         "divergence": diverged.to_dict() if diverged else None,
         "dp_m": m.dp, "h_m": m.h, "c0_m_s": m.c0, "integrator": cfg.sph.integrator,
         "density_diffusion": cfg.sph.density_diffusion, "resumed": resume,
-        "warnings": list(m.wave_scene.validity_warnings) if m.wave_scene is not None else [],
+        "warnings": list(scene.wave.validity_warnings) if scene.wave is not None else [],
     }
     if diverged is None:
         summary.update(case.summary())

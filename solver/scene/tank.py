@@ -1,4 +1,4 @@
-"""Particle layout of a tank scene (numpy, host side): fluid block, DBC walls, optional paddle.
+"""Particle layout of a tank scene (numpy, host side): fluid block, DBC walls, optional paddle, flaps.
 
 Conventions: x along the tank, z up, the bed face at z = 0 and the left wall face at x = x0.
 Fluid particles sit at (i + 1/2) dp from the faces; boundary layers at -(k + 1/2) dp behind them,
@@ -8,76 +8,23 @@ so the gap between the first fluid and first boundary particle is dp, as in the 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
+from ..bodies import flaps
 from ..config import Config
+from ..core.constants import (KIND_FLUID, KIND_HINGED, KIND_MOVING, KIND_WALL, MOTION_FLAP, MOTION_HINGED,
+                              MOTION_PISTON, kernel_support)
+from ..core.layout import BodyLayout, TankLayout, hydrostatic_density
 from ..errors import ConfigError
-
-KIND_FLUID, KIND_WALL, KIND_MOVING, KIND_HINGED = 0, 1, 2, 3
-MOTION_PISTON, MOTION_FLAP, MOTION_HINGED = 1, 2, 3
-
-
-@dataclass
-class BodyLayout:
-    """A boundary body: prescribed motion (ramped sum of sines, amplitude in m or rad) or hinged.
-
-    A hinged body (``MOTION_HINGED``) turns about ``pivot_m`` under the fluid, its weight and the PTO.
-    """
-
-    motion_kind: int
-    pivot_m: tuple[float, float]
-    amplitudes: list[float]
-    omegas_rad_s: list[float]
-    phases_rad: list[float]
-    ramp_s: float
-    inertia_kg_m2: float = 0.0  # about the pivot, per m of width
-    mass_kg: float = 0.0
-    cg_m: tuple[float, float] = (0.0, 0.0)  # body frame: (across, above the pivot)
-    angle_limit_rad: float = 0.0  # 0 = no end stops
-    pto_damping: float = 0.0  # N m s/rad per m
-    start_angle_rad: float = 0.0  # hinged bodies: angle and rate at t = 0
-    start_omega_rad_s: float = 0.0
-
-
-@dataclass
-class TankLayout:
-    """One tank: particle positions, kinds, bodies, and the boxes used for the grid and checks."""
-
-    pos: np.ndarray  # (n, 2) float64, m: body particles in their body frame (angle 0)
-    kind: np.ndarray  # (n,) int32
-    body_of: np.ndarray  # (n,) int32, -1 where not on a body
-    rho: np.ndarray  # (n,) float32, initial density (hydrostatic)
-    bodies: list[BodyLayout]
-    grid_lo: tuple[float, float]  # lower-left corner of the cell grid, m
-    grid_hi: tuple[float, float]
-    fluid_bounds: tuple[float, float, float]  # xmin, xmax, zmin a fluid particle must stay within, m
-    damping: tuple[float, float]  # (x where the damping zone starts, its length), m; length 0 = none
-    water_depth_m: float  # depth as laid out (whole particle rows)
-    water_length_m: float
-    start_pos: np.ndarray | None = None  # (n, 2) positions at t = 0 where bodies start turned; None = pos
 
 
 def wall_layers_for(cfg: Config) -> int:
     """Enough layers that a fluid particle at the wall sees a full kernel support of boundary."""
     if cfg.tank.wall_layers is not None:
         return cfg.tank.wall_layers
-    support = 2.0 * cfg.sph.coef_h * math.sqrt(2.0)  # 2h in units of dp
+    support = kernel_support(1.0, cfg.sph.coef_h)  # 2h in units of dp
     return max(2, int(math.ceil(support - 0.5)))
-
-
-def sound_speed_m_s(cfg: Config) -> float:
-    return cfg.sph.coef_sound * math.sqrt(cfg.sph.gravity_m_s2 * cfg.tank.water_depth_m)
-
-
-def hydrostatic_density(depth_below_surface_m: np.ndarray, cfg: Config) -> np.ndarray:
-    """Density that gives p = rho0 g (depth) through the Cole EOS (gamma 7)."""
-    rho0 = cfg.sph.rho0_kg_m3
-    c0 = sound_speed_m_s(cfg)
-    b = c0 * c0 * rho0 / 7.0
-    p = rho0 * cfg.sph.gravity_m_s2 * np.maximum(depth_below_surface_m, 0.0)
-    return rho0 * (1.0 + p / b) ** (1.0 / 7.0)
 
 
 def _lattice(nx: int, nz: int, x_start: float, z_start: float, dp: float) -> np.ndarray:
@@ -96,6 +43,15 @@ def paddle_excursion_m(cfg: Config, wave_scene=None) -> float:
     return (cfg.tank.height_m - pd.hinge_z_m) * math.sin(min(sum(abs(a) for a in amps), math.pi / 2))
 
 
+def hinge_positions_m(cfg, wave_scene) -> list[float]:
+    """Hinge x of each flap from the paddle face (m), before snapping to the particle lattice."""
+    if cfg.flaps.x_m is not None:
+        return list(cfg.flaps.x_m)
+    if wave_scene is None:
+        raise ValueError("flaps without flaps.x_m need a waves case to place them (structure position)")
+    return list(wave_scene.flaps_x_m)
+
+
 def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
     """Hinge x of each flap (m, world frame) on a lattice line, so that its particles sit symmetrically.
 
@@ -108,7 +64,7 @@ def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
     t, dp, f = cfg.tank, cfg.sph.dp, cfg.flaps
     x0, length = t.x0_m, round(t.length_m / dp) * dp
     given = f.x_m is not None
-    wanted = flaps.hinge_positions_m(cfg, wave_scene)
+    wanted = hinge_positions_m(cfg, wave_scene)
     snapped = [round(x / dp) * dp for x in wanted]
     half = flaps.footprint_half_width(f)
     lo, hi = paddle_excursion_m(cfg, wave_scene) + half, length - half
@@ -130,7 +86,7 @@ def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
 
 
 def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
-    """Particles of one tank; ``wave_scene`` (solver.wave_tank.WaveScene) sets paddle harmonics and damping."""
+    """Particles of one tank; ``wave_scene`` (solver.flume.wave_scene.WaveScene) sets paddle harmonics and damping."""
     t, dp = cfg.tank, cfg.sph.dp
     layers = wall_layers_for(cfg)
     x0 = t.x0_m
@@ -214,7 +170,7 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     rho = np.where((kind == KIND_FLUID) | under_water, hydrostatic_density(depth_below, cfg), cfg.sph.rho0_kg_m3)
 
     margin = (layers + 1) * dp + excursion
-    two_h = 2.0 * cfg.sph.coef_h * math.sqrt(2.0) * dp
+    two_h = kernel_support(dp, cfg.sph.coef_h)
     tol = cfg.checks.wall_tolerance_dp * dp
     return TankLayout(
         pos=pos, kind=kind, body_of=body_of, rho=rho.astype(np.float32), bodies=bodies,

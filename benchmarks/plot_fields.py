@@ -19,6 +19,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from solver.core.constants import KIND_FLUID  # noqa: E402
 from solver.running import output  # noqa: E402
 from solver.running.vtk import read_particles_vtk  # noqa: E402
 
@@ -66,7 +67,7 @@ def main(argv=None) -> int:
     lam = sc.get("wavelength_m", 1.0)
     x0 = a.x0 if a.x0 is not None else (min(flaps_x) - 0.6 * lam if flaps_x else float(parts["pos"][:, 0].min()))
     x1 = a.x1 if a.x1 is not None else (max(flaps_x) + 0.6 * lam if flaps_x else float(parts["pos"][:, 0].max()))
-    fluid = parts["kind"] == 0
+    fluid = parts["kind"] == KIND_FLUID
     if "tank" in parts:
         fluid &= parts["tank"] == 0
     pos, vel = parts["pos"][fluid], parts["vel"][fluid]
@@ -78,7 +79,7 @@ def main(argv=None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    solid = (parts["kind"] != 0) & (parts["pos"][:, 0] >= x0) & (parts["pos"][:, 0] <= x1) & (parts["pos"][:, 1] >= 0)
+    solid = (parts["kind"] != KIND_FLUID) & (parts["pos"][:, 0] >= x0) & (parts["pos"][:, 0] <= x1) & (parts["pos"][:, 1] >= 0)
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
     ext = (x0, x0 + v.shape[1] * cell, 0.0, v.shape[0] * cell)
     speed = np.linalg.norm(v, axis=2)

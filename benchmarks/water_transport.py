@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from solver.running import output  # noqa: E402
 from solver.config import load_config  # noqa: E402
 from solver.bodies.flap_power import period_means  # noqa: E402
-from solver.core.kernels.integrate import T as CLOCK_T  # noqa: E402
+from solver.core.constants import CLOCK_T, KIND_FLUID  # noqa: E402
 from solver.running.runner import CHECKPOINT, read_checkpoint  # noqa: E402
 from solver.scene.tank import build_tank  # noqa: E402
 from solver.scene.build import resolve_wave_scene  # noqa: E402
@@ -35,16 +35,16 @@ def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None
         snap, _ = read_checkpoint(path.parent)
         # The State arrays are in cell order; particle ids below n_per_tank are tank 0.
         pos, kind, pid = snap["particles.pos"], snap["particles.kind"], snap["particles.pid"]
-        own = (pid < n_per_tank) & (kind == 0)
+        own = (pid < n_per_tank) & (kind == KIND_FLUID)
         return pos[own, 0], float(np.atleast_2d(snap["state.clock"])[0, CLOCK_T])  # (3,) before per-tank clocks
     with np.load(path) as d:
-        return d["pos"][d["kind"] == 0, 0], None
+        return d["pos"][d["kind"] == KIND_FLUID, 0], None
 
 
 def regions(run: Path, snapshot: str = "particles_final.npz") -> dict:
     cfg, scene = resolve_wave_scene(load_config(run / "config.yaml"))
     start = build_tank(cfg, scene)
-    x0 = start.pos[start.kind == 0, 0]
+    x0 = start.pos[start.kind == KIND_FLUID, 0]
     x1, t_snap = final_fluid_x(run / snapshot, len(start.pos))
     edges = [0.0, *([scene.flaps_x_m[0]] if scene.flaps_x_m else []), scene.damping_start_x_m, scene.tank_length_m]
     names = (["paddle side of the first flap", "behind the first flap, up to the damping zone"] if scene.flaps_x_m

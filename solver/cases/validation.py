@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.constants import KIND_FLUID
 from .base import CaseState
 
 DATA_DIR = Path(__file__).parent / "data"
@@ -39,7 +40,7 @@ class Hydrostatic(CaseState):
 
     def sample(self, t: float, sim) -> dict:
         parts = sim.particles()
-        fluid = parts["kind"] == 0
+        fluid = parts["kind"] == KIND_FLUID
         pos = parts["pos"][fluid]
         z = pos[:, 1]
         rho0, g = self.cfg.sph.rho0_kg_m3, self.cfg.sph.gravity_m_s2
@@ -85,7 +86,7 @@ class DamBreak(CaseState):
 
     def sample(self, t: float, sim) -> dict:
         parts = sim.particles()
-        fluid = (parts["kind"] == 0) & (parts["tank"] == 0)
+        fluid = (parts["kind"] == KIND_FLUID) & (parts["tank"] == 0)
         x = parts["pos"][fluid, 0] - self.x0
         front = float(np.max(x))
         self.front.append([t, front])

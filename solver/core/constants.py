@@ -16,7 +16,6 @@ KIND_MOVING = 2  # DBC boundary with prescribed body motion (paddle)
 KIND_HINGED = 3  # DBC boundary of a hinged body moved by the fluid (flap): the force pass sums its load
 
 # Body motion kinds (Control.motion_kind, int32 per body).
-MOTION_NONE = 0
 MOTION_PISTON = 1  # prescribed translation along x
 MOTION_FLAP = 2  # prescribed rotation about the pivot (flap paddle)
 MOTION_HINGED = 3  # dynamic: turned about its hinge by the fluid, its weight and the PTO

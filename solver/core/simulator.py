@@ -20,7 +20,8 @@ import warp as wp
 from ..config import Config
 from ..errors import SimulationDiverged
 from .kernels import bodies, common, integrate, interactions, neighbours, tanks
-from .kernels.common import CLOCK_T, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE
+from .constants import (CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
+                        FAIL_Z)
 from .model import PARTICLE_FIELDS, Control, Model, ParticleArrays, State, build
 from .step import STEPPERS, Workspace
 
@@ -245,9 +246,9 @@ class Simulator:
             pid = int(info[w, FAIL_PARTICLE])
             code = int(info[w, FAIL_CODE])
             out[int(w)] = SimulationDiverged(
-                reason=FAILURE_REASONS.get(code, f"failure code {code}"), time_s=float(vals[w, 3]),
+                reason=FAILURE_REASONS.get(code, f"failure code {code}"), time_s=float(vals[w, FAIL_TIME]),
                 step=int(steps[w]), particle=pid % npt if pid >= 0 else -1, tank=int(w),
-                position_m=(float(vals[w, 0]), float(vals[w, 1])), value=float(vals[w, 2]))
+                position_m=(float(vals[w, FAIL_X]), float(vals[w, FAIL_Z])), value=float(vals[w, FAIL_VALUE]))
         return out
 
     # ------------------------------------------------------------------ read-back
@@ -286,7 +287,7 @@ class Simulator:
             out[name] = res
         p = self.model.params
         x = out["rho"].astype(np.float64) / p.rho0
-        out["pressure"] = p.eos_b * (x**7 - 1.0)
+        out["pressure"] = p.eos_b * (x**EOS_GAMMA - 1.0)
         out["tank"] = self.model.world.numpy()
         return out
 

@@ -8,9 +8,9 @@ The absorbed energy adds the PTO torque times the rotation of each step, nu Omeg
 
 import warp as wp
 
-from .common import CLOCK_DT, HINGED, SphParams
+from ..constants import CLOCK_DT, KIND_HINGED, MOTION_HINGED
+from .common import SphParams
 
-HINGE = wp.constant(3)  # Control.motion_kind of a hinged (dynamic) body
 STAGE_PREDICT, STAGE_CORRECT, STAGE_EULER = 0, 1, 2
 
 
@@ -23,12 +23,12 @@ def hinge_torque_terms(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.in
 
     Written by particle id, not summed here: :func:`sum_body_torque` adds them in a fixed order, so
     the torque (and every later step) is the same bit for bit from run to run, on a GPU too.
-    Particles below the hinge in the body frame are the hinge seal (solver.flaps): a disc round the
+    Particles below the hinge in the body frame are the hinge seal (solver.bodies.flaps): a disc round the
     hinge inside the base, on which pressure acts through the hinge. The kernel's forces on them are
     not radial (they come from fluid beside the base, within the kernel's reach), so their term stays 0.
     """
     i = wp.tid()
-    if kind[i] != HINGED:
+    if kind[i] != KIND_HINGED:
         return
     q = pid[i]
     piv = body_pivot[body_of[q]]
@@ -78,7 +78,7 @@ def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), bodies
     the one of its last real step.
     """
     b = wp.tid()
-    if motion_kind[b] != HINGE:
+    if motion_kind[b] != MOTION_HINGED:
         return
     dt = float(clock[b / bodies_per_tank, CLOCK_DT])
     if dt == 0.0:

@@ -6,11 +6,8 @@ rounding; every pairwise quantity is formed as a float64 difference and then hel
 
 import warp as wp
 
-# Particle kinds (stored per particle, int32).
-FLUID = wp.constant(0)
-WALL = wp.constant(1)  # fixed DBC boundary
-MOVING = wp.constant(2)  # DBC boundary with prescribed body motion (paddle)
-HINGED = wp.constant(3)  # DBC boundary of a hinged body moved by the fluid (flap): the force pass sums its load
+from ..constants import (CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
+                         FAIL_Z)
 
 # Density-diffusion variants (config names map to these in solver.model).
 DDT_NONE = wp.constant(0)
@@ -82,9 +79,13 @@ def wendland_w(r2: float, p: SphParams) -> float:
     return p.kernel_norm * s * s * s * s * (2.0 * q + 1.0)
 
 
+# The EOS below expands (rho/rho0)^gamma and the sound speed's (rho/rho0)^((gamma-1)/2) into multiplications.
+assert EOS_GAMMA == 7, "eos_pressure and sound_speed are written out for gamma = 7"
+
+
 @wp.func
 def eos_pressure(rho: float, p: SphParams) -> float:
-    """Cole equation of state with gamma = 7 (Pa)."""
+    """Cole equation of state with gamma = EOS_GAMMA = 7 (Pa)."""
     x = rho / p.rho0
     x2 = x * x
     x4 = x2 * x2
@@ -93,7 +94,7 @@ def eos_pressure(rho: float, p: SphParams) -> float:
 
 @wp.func
 def sound_speed(rho: float, p: SphParams) -> float:
-    """c = c0 (rho/rho0)^((gamma-1)/2) for gamma = 7 (m/s)."""
+    """c = c0 (rho/rho0)^((gamma-1)/2) for gamma = EOS_GAMMA = 7 (m/s)."""
     x = rho / p.rho0
     return p.c0 * x * x * x
 
@@ -121,26 +122,19 @@ def rel_pos(a: wp.vec2d, b: wp.vec2d) -> wp.vec2:
     return wp.vec2(wp.float32(a[0] - b[0]), wp.float32(a[1] - b[1]))
 
 
-# Entries of each tank's row of the device clock, State.clock[tank] = [t, dt, t_end] (float64, s).
-CLOCK_T, CLOCK_DT, CLOCK_T_END = 0, 1, 2
-# Entries of each tank's row of the failure record: Workspace.fail_info[tank] = [count, code, particle id, -]
-# and Workspace.fail_vals[tank] = [x, z, value, t].
-FAIL_COUNT, FAIL_CODE, FAIL_PARTICLE = 0, 1, 2
-
-
 @wp.func
 def report_failure(code: int, slot: int, value: float, pos: wp.vec2d, tank: int,
                    fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
                    pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64, ndim=2)):
     """Records the first failure seen in ``tank`` (slot < 0: no particle); a failed tank takes no more steps."""
-    old = wp.atomic_add(fail_info, tank, 0, 1)
+    old = wp.atomic_add(fail_info, tank, FAIL_COUNT, 1)
     if old == 0:
-        fail_info[tank, 1] = code
+        fail_info[tank, FAIL_CODE] = code
         if slot >= 0:
-            fail_info[tank, 2] = pid[slot]
+            fail_info[tank, FAIL_PARTICLE] = pid[slot]
         else:
-            fail_info[tank, 2] = -1
-        fail_vals[tank, 0] = pos[0]
-        fail_vals[tank, 1] = pos[1]
-        fail_vals[tank, 2] = wp.float64(value)
-        fail_vals[tank, 3] = clock[tank, 0]
+            fail_info[tank, FAIL_PARTICLE] = -1
+        fail_vals[tank, FAIL_X] = pos[0]
+        fail_vals[tank, FAIL_Z] = pos[1]
+        fail_vals[tank, FAIL_VALUE] = wp.float64(value)
+        fail_vals[tank, FAIL_TIME] = clock[tank, CLOCK_T]

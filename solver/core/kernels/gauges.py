@@ -6,7 +6,8 @@ The host integrates C over the column, which gives the local water volume per un
 
 import warp as wp
 
-from .common import FLUID, SphParams, rel_pos, wendland_w
+from ..constants import KIND_FLUID
+from .common import SphParams, rel_pos, wendland_w
 
 
 @wp.kernel
@@ -35,7 +36,7 @@ def gauge_colour(gauge_x: wp.array(dtype=wp.float64), z_samples: wp.array(dtype=
                 continue
             cell = base + zz * p.ncx + xx
             for j in range(cell_start[cell], cell_end[cell]):
-                if kind[j] != FLUID:
+                if kind[j] != KIND_FLUID:
                     continue
                 r = rel_pos(xp, pos[j])
                 c += mass[j] / rho[j] * wendland_w(wp.dot(r, r), p)

@@ -9,10 +9,10 @@ kernel leaves a tank with dt = 0 untouched.
 
 import warp as wp
 
-from .common import (CLOCK_DT, CLOCK_T, CLOCK_T_END, FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, FLUID,
-                     HINGED, MOVING, REDUCE_SLOTS, SphParams, damping_factor, report_failure, settling_factor)
-
-T, DT, T_END = CLOCK_T, CLOCK_DT, CLOCK_T_END
+from ..constants import (CLOCK_DT, CLOCK_T, CLOCK_T_END, FAIL_COUNT, KIND_FLUID, KIND_HINGED, KIND_MOVING,
+                         MOTION_FLAP, MOTION_PISTON)
+from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, REDUCE_SLOTS, SphParams, damping_factor,
+                     report_failure, settling_factor)
 
 
 @wp.kernel
@@ -38,8 +38,8 @@ def compute_time_step(p: SphParams, red_acc: wp.array(dtype=float), red_visc: wp
         dt_f = wp.sqrt(p.h / acc_max)
     dt_cv = p.h / (wp.max(p.c0, 10.0 * vel_max) + p.h * visc_max)
     dt = wp.float64(p.cfl * wp.min(dt_f, dt_cv))
-    remaining = clock[w, T_END] - clock[w, T]
-    if remaining <= wp.float64(0.0) or fail_info[w, 0] > 0:
+    remaining = clock[w, CLOCK_T_END] - clock[w, CLOCK_T]
+    if remaining <= wp.float64(0.0) or fail_info[w, FAIL_COUNT] > 0:
         dt = wp.float64(0.0)
     else:
         # A non-finite reduction (NaN forces) or a collapsed step is a failure, not a tiny step.
@@ -49,20 +49,20 @@ def compute_time_step(p: SphParams, red_acc: wp.array(dtype=float), red_visc: wp
         # Avoid leaving a sliver of a step before t_end.
         elif dt >= remaining or remaining - dt < wp.float64(0.05) * dt:
             dt = wp.min(remaining, wp.float64(1.05) * dt)
-    clock[w, DT] = dt
+    clock[w, CLOCK_DT] = dt
 
 
 @wp.kernel
 def advance_clock(clock: wp.array(dtype=wp.float64, ndim=2), steps: wp.array(dtype=wp.int32)):
     """One thread per tank: t += dt (landing exactly on t_end), steps counts the steps with dt > 0."""
     w = wp.tid()
-    dt = clock[w, DT]
+    dt = clock[w, CLOCK_DT]
     if dt > wp.float64(0.0):
-        remaining = clock[w, T_END] - clock[w, T]
+        remaining = clock[w, CLOCK_T_END] - clock[w, CLOCK_T]
         if dt >= remaining:
-            clock[w, T] = clock[w, T_END]
+            clock[w, CLOCK_T] = clock[w, CLOCK_T_END]
         else:
-            clock[w, T] = clock[w, T] + dt
+            clock[w, CLOCK_T] = clock[w, CLOCK_T] + dt
         steps[w] = steps[w] + 1
 
 
@@ -79,7 +79,7 @@ def count_running(clock: wp.array(dtype=wp.float64, ndim=2), fail_info: wp.array
         batch_steps[0] = batch_steps[0] + 1
     any_left = int(0)
     for w in range(n_tanks):
-        if fail_info[w, 0] == 0 and clock[w, T] < clock[w, T_END]:
+        if fail_info[w, FAIL_COUNT] == 0 and clock[w, CLOCK_T] < clock[w, CLOCK_T_END]:
             any_left = 1
     if block[0] >= block_steps:
         any_left = 0
@@ -110,9 +110,9 @@ def prescribed_body_motion(clock: wp.array(dtype=wp.float64, ndim=2), bodies_per
     """
     b = wp.tid()
     w = b / bodies_per_tank
-    if clock[w, DT] == wp.float64(0.0):
+    if clock[w, CLOCK_DT] == wp.float64(0.0):
         return
-    t64 = clock[w, T] + wp.float64(time_fraction) * clock[w, DT]
+    t64 = clock[w, CLOCK_T] + wp.float64(time_fraction) * clock[w, CLOCK_DT]
     t = float(t64)
     s = float(0.0)
     ds = float(0.0)
@@ -125,12 +125,12 @@ def prescribed_body_motion(clock: wp.array(dtype=wp.float64, ndim=2), bodies_per
         dr = 0.5 * wp.pi / ramp_s[b] * wp.sin(wp.pi * t / ramp_s[b])
     value = r * s
     rate = r * ds + dr * s
-    if motion_kind[b] == 1:
+    if motion_kind[b] == MOTION_PISTON:
         body_disp[b] = wp.vec2d(wp.float64(value), wp.float64(0.0))
         body_lin_vel[b] = wp.vec2(rate, 0.0)
         body_angle[b] = wp.float64(0.0)
         body_omega[b] = 0.0
-    elif motion_kind[b] == 2:
+    elif motion_kind[b] == MOTION_FLAP:
         body_disp[b] = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
         body_lin_vel[b] = wp.vec2(0.0, 0.0)
         body_angle[b] = wp.float64(value)
@@ -192,7 +192,7 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
                          pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float)):
     """Half step: keeps the start-of-step values in *0 arrays and moves to t + dt/2."""
     i = wp.tid()
-    dt = float(clock[world[pid[i]], DT])
+    dt = float(clock[world[pid[i]], CLOCK_DT])
     if dt == 0.0:
         return
     half = dt * 0.5
@@ -203,13 +203,13 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
     vel0[i] = v
     rho0[i] = r
     k = kind[i]
-    if k == FLUID:
+    if k == KIND_FLUID:
         rho[i] = r + half * drho_dt[i]
         vel[i] = v + half * accel[i]
         pos[i] = wp.vec2d(x[0] + wp.float64(half * v[0]), x[1] + wp.float64(half * v[1]))
     else:
         rho[i] = wp.max(r + half * drho_dt[i], p.rho0)
-        if k == MOVING or k == HINGED:
+        if k == KIND_MOVING or k == KIND_HINGED:
             move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
                           body_omega, pos, vel)
 
@@ -229,18 +229,18 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
     """Full step from the start-of-step values with the mid-step rates; shifting; health checks."""
     i = wp.tid()
     w = world[pid[i]]
-    dt = float(clock[w, DT])
+    dt = float(clock[w, CLOCK_DT])
     if dt == 0.0:
         return
     k = kind[i]
     rho_half = rho[i]
     eps = -drho_dt[i] / rho_half * dt
     r = rho0[i] * (2.0 - eps) / (2.0 + eps)
-    if k == FLUID:
+    if k == KIND_FLUID:
         v0 = vel0[i]
         x0 = pos0[i]
         zone = damping[w]
-        v = (v0 + accel[i] * dt) * (settling_factor(clock[w, T], dt, p) * damping_factor(x0, dt, zone, p))
+        v = (v0 + accel[i] * dt) * (settling_factor(clock[w, CLOCK_T], dt, p) * damping_factor(x0, dt, zone, p))
         dx = (v + v0) * (0.5 * dt)
         if p.shift_enabled != 0 and div_r[i] >= p.shift_fs_threshold:
             dx += grad_c[i] * (p.shift_coef * p.h * wp.length(v) * dt)
@@ -251,7 +251,7 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
         check_fluid(i, x, v, r, p, bounds[w], w, fail_info, fail_vals, pid, clock)
     else:
         rho[i] = wp.max(r, p.rho0)
-        if k == MOVING or k == HINGED:
+        if k == KIND_MOVING or k == KIND_HINGED:
             move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
                           body_omega, pos, vel)
 
@@ -271,7 +271,7 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
     """Verlet (DualSPHysics form): leapfrog from n-1 with 2 dt, an Euler step every verlet_euler_every."""
     i = wp.tid()
     w = world[pid[i]]
-    dt = float(clock[w, DT])
+    dt = float(clock[w, CLOCK_DT])
     if dt == 0.0:
         return
     euler = (steps[w] % p.verlet_euler_every) == 0
@@ -281,12 +281,12 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
     r_new = rho_prev[i] + 2.0 * dt * drho_dt[i]
     if euler:
         r_new = r + dt * drho_dt[i]
-    if k == FLUID:
+    if k == KIND_FLUID:
         a = accel[i]
         v_new = vel_prev[i] + a * (2.0 * dt)
         if euler:
             v_new = v + a * dt
-        v_new = v_new * (settling_factor(clock[w, T], dt, p) * damping_factor(pos[i], dt, damping[w], p))
+        v_new = v_new * (settling_factor(clock[w, CLOCK_T], dt, p) * damping_factor(pos[i], dt, damping[w], p))
         rho_prev[i] = r
         vel_prev[i] = v
         vel[i] = v_new
@@ -301,6 +301,6 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
     else:
         rho_prev[i] = r
         rho[i] = wp.max(r_new, p.rho0)
-        if k == MOVING or k == HINGED:
+        if k == KIND_MOVING or k == KIND_HINGED:
             move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
                           body_omega, pos, vel)

@@ -6,7 +6,8 @@ results (no atomics on particle data).
 
 import warp as wp
 
-from .common import (DDT_FOURTAKAS, DDT_RENORMALIZED, FLUID, HINGED, REDUCE_SLOTS, SphParams,
+from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED
+from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, REDUCE_SLOTS, SphParams,
                      eos_pressure, rel_pos, sound_speed, wendland_grad_factor)
 from .neighbours import cell_of_key, row_range
 
@@ -33,7 +34,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
                           grad_rho: wp.array(dtype=wp.vec2)):
     """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only."""
     i = wp.tid()
-    if kind[i] != FLUID:
+    if kind[i] != KIND_FLUID:
         grad_rho[i] = wp.vec2(0.0, 0.0)
         return
     xi = pos[i]
@@ -48,7 +49,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
             continue
         rr = row_range(base + cz * p.ncx, c[2], p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
-            if j == i or kind[j] != FLUID:
+            if j == i or kind[j] != KIND_FLUID:
                 continue
             rij = rel_pos(xi, pos[j])
             r2 = wp.dot(rij, rij)
@@ -89,8 +90,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     vi = vel[i]
     rhoi = rho[i]
     ki = kind[i]
-    is_fluid = ki == FLUID
-    takes_force = is_fluid or ki == HINGED
+    is_fluid = ki == KIND_FLUID
+    takes_force = is_fluid or ki == KIND_HINGED
     ci = sound[i]
     pri = press_term[i]
     gri = grad_rho[i]
@@ -112,7 +113,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
             if j == i:
                 continue
             kj = kind[j]
-            j_fluid = kj == FLUID
+            j_fluid = kj == KIND_FLUID
             if not is_fluid and not j_fluid:
                 continue
             rij = rel_pos(xi, pos[j])
@@ -139,11 +140,11 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
                 pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
             acc -= gw * (mj * (pri + press_term[j] + pi_visc))
             # Density diffusion between fluid particles (psi_ij . grad_i W_ij V_j).
-            if is_fluid and j_fluid and p.ddt_kind != 0:
+            if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
                 drho_t = rhoj - rhoi
                 if p.ddt_kind == DDT_FOURTAKAS:
                     rh = 1.0 + p.ddt_gz * rij[1]
-                    drho_t -= p.rho0 * wp.pow(wp.max(rh, 0.0), 1.0 / 7.0) - p.rho0
+                    drho_t -= p.rho0 * wp.pow(wp.max(rh, 0.0), 1.0 / EOS_GAMMA_F) - p.rho0
                 # r_ji . grad_i W = -r2 f ; 2 (rho_j - rho_i) r_ji / r2 . gw = -2 drho_t f
                 psi_dot = -2.0 * drho_t * f
                 if p.ddt_kind == DDT_RENORMALIZED:

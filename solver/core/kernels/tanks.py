@@ -7,7 +7,7 @@ that point into the particle arrays (particle ids and cell ranges).
 
 import warp as wp
 
-from .common import CLOCK_T_END
+from ..constants import CLOCK_T_END
 
 
 @wp.kernel

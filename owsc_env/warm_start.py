@@ -1,7 +1,7 @@
 """Warm starts: the wave field after the transient, simulated once per scene and kept.
 
 A flap scene is run from still water through the paddle's ramp, the travel of the waves to the last
-flap and two periods of settling (the rule that starts the power window in solver/cases.py), then on
+flap and two periods of settling (the rule that starts the power window in solver/cases/), then on
 through one more wave period, taking a snapshot of the tank at ``phases`` evenly spaced instants.
 The snapshots are cached in memory (per process) and on disk as one npz per scene, keyed by a hash
 of the resolved config, the device kind, the number of phases and the warm-up time.

@@ -1,7 +1,7 @@
 # Free decay of the paper's rectangular flap in still water (issue 4, check 7): the flap starts
 # turned by 0.1 rad (fluid at rest) with no PTO and is let go. Depth 0.448 m (WC3/WC4: the flap top is
 # 3 mm below the surface). The tank is 8 m long with the flap in the middle, so its radiated waves
-# take ~8 s to come back from the end walls. Compare with solver.flaps.free_decay_estimate.
+# take ~8 s to come back from the end walls. Compare with solver.bodies.flap_theory.free_decay_estimate.
 case: free_decay
 tank:
   length_m: 8.0

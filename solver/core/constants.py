@@ -2,7 +2,7 @@
 the per-tank clock and failure record, the equation of state's exponent, h from dp and c0.
 
 Plain Python values (no Warp import): the kernels read them as compile-time constants, and the
-host-side layout code (``solver.scene``), the cases and the env use the same names.
+host-side layout code (``solver.scene.tank``), the cases and the env use the same names.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """What the core is built from: one tank's particles and bodies as laid out on the host (numpy).
 
-``solver.scene`` fills a :class:`TankLayout` from a config; ``solver.core.model.build`` puts copies
+``solver.scene.tank`` fills a :class:`TankLayout` from a config; ``solver.core.model.build`` puts copies
 of it on the device. The hydrostatic start density is the equation of state's, so it lives here.
 """
 

@@ -1,7 +1,7 @@
 """Wave gauges on a running simulator: free-surface elevation at fixed x in every tank (numpy side).
 
 Each gauge samples the fluid colour function C = sum_j V_j W on a vertical line (the Warp kernel in
-solver/kernels/gauges.py) and reads it two ways: ``surface``, the highest z where C crosses 1/2,
+solver/core/kernels/gauges.py) and reads it two ways: ``surface``, the highest z where C crosses 1/2,
 minus the still-water depth (as DualSPHysics' gauges), and ``volume``, the integral of C over the
 column minus its value in the still water the gauges were created in (the water volume per unit
 length; it does not rise when the free-surface particle layer loosens).

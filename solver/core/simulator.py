@@ -23,7 +23,7 @@ from .kernels import bodies, common, integrate, interactions, neighbours, tanks
 from .constants import (CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
                         FAIL_Z)
 from .model import PARTICLE_FIELDS, Control, Model, ParticleArrays, State, build
-from .step import STEPPERS, Workspace
+from .step import STEPPERS, Workspace, sort_particles
 
 FAILURE_REASONS = {
     common.FAIL_NONFINITE: "non-finite position, velocity or density (NaN/inf)",
@@ -108,10 +108,8 @@ class Simulator:
 
     def _sort_in_place(self):
         """Sorts State by cell (through the workspace buffer) so cell ranges match the State arrays."""
-        from .step import sort_into
-
         a, b = self.state.particles, self.ws.alt
-        sort_into(self.model, a, b, self.ws, self.state)
+        sort_particles(self.model, a, b, self.ws, self.state)
         a.assign_from(b)
 
     # ------------------------------------------------------------------ setup

@@ -1,4 +1,22 @@
-"""One time step of the WCSPH scheme, written as a recipe: one line (one kernel) per phase.
+"""One time step of the WCSPH scheme, as its phases; each phase below launches its kernel(s).
+
+Phases (function: kernel):
+
+1. sort                ``sort_particles``: neighbours.compute_cell_keys, radix sort, gather_state,
+                       find_cell_ranges. Also the first check: a particle outside its tank's grid.
+2. equation of state   ``equation_of_state``: interactions.particle_eos (p / rho^2, c, V per particle).
+3. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
+                       delta-SPH only).
+4. forces              ``forces``: interactions.force_pass, one fused neighbour loop summing the pair
+                       terms (continuity, momentum with artificial viscosity, density diffusion, and
+                       the shifting sums), each one ``@wp.func`` in kernels/interactions.py.
+5. time step           ``time_step``: integrate.compute_time_step (each tank's dt; a collapsed dt is a failure).
+6. bodies              ``bodies``: integrate.prescribed_body_motion (paddle), then bodies.hinge_torque_terms,
+                       sum_body_torque and hinge_update (flaps).
+7. integrate           ``predictor`` / ``corrector`` / ``verlet``: the particle update; the corrector and
+                       Verlet apply shifting (integrate.shifting_displacement) and run the checks
+                       (integrate.check_fluid: non-finite values, density band, walls).
+8. clock               ``advance_clock``: integrate.advance_clock (t += dt, landing on t_end).
 
 The symplectic step sorts twice (before the predictor and before the corrector pass). The
 predictor works in the workspace's second particle buffer and the corrector sorts back into the
@@ -71,7 +89,8 @@ class Workspace:
             key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))))
 
 
-def sort_into(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: Workspace, state: State):
+# ---------------------------------------------------------------- 1. sort
+def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: Workspace, state: State):
     """Cell keys of src, radix sort, gather src into dst in cell order, cell ranges of dst."""
     n, dev = model.n, model.device
     wp.launch(kn.compute_cell_keys, n, inputs=[src.pos, model.world, src.pid, model.grid_origin, model.params,
@@ -85,19 +104,33 @@ def sort_into(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: Worksp
     wp.launch(kn.find_cell_ranges, n, inputs=[ws.keys, n, ws.cell_start, ws.cell_end], device=dev)
 
 
-def interact(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool):
-    """Density gradient (if the renormalised delta-SPH term is on), then the force pass."""
-    n, dev, p = model.n, model.device, model.params
-    wp.launch(kf.particle_eos, n, inputs=[a.rho, a.mass, p, ws.press_term, ws.sound, ws.volume], device=dev)
-    if p.ddt_kind == DDT_RENORMALIZED:
-        wp.launch(kf.density_gradient_pass, n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.rho, ws.volume, a.kind, p,
-                                                        ws.grad_rho], device=dev, block_dim=model.config.run.cuda_block_dim)
-    wp.launch(kf.force_pass, n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, a.rho, ws.volume, a.kind,
-                                         ws.grad_rho, ws.press_term, ws.sound, p, int(with_shift_terms), int(reduce_dt), ws.drho_dt, ws.accel, ws.grad_c,
-                                         ws.div_r, ws.red_acc, ws.red_visc, ws.red_vel], device=dev,
-              block_dim=model.config.run.cuda_block_dim)
+# ---------------------------------------------------------------- 2. equation of state
+def equation_of_state(model: Model, a: ParticleArrays, ws: Workspace):
+    wp.launch(kf.particle_eos, model.n, inputs=[a.rho, a.mass, model.params, ws.press_term, ws.sound, ws.volume],
+              device=model.device)
 
 
+# ---------------------------------------------------------------- 3. density-diffusion gradient
+def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
+    """<grad rho>^L of the renormalised delta-SPH term; nothing for the other variants."""
+    p = model.params
+    if p.ddt_kind != DDT_RENORMALIZED:
+        return
+    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.rho, ws.volume,
+                                                          a.kind, p, ws.grad_rho],
+              device=model.device, block_dim=model.config.run.cuda_block_dim)
+
+
+# ---------------------------------------------------------------- 4. forces (continuity, momentum, diffusion, shifting sums)
+def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool):
+    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, a.rho, ws.volume, a.kind,
+                                               ws.grad_rho, ws.press_term, ws.sound, model.params, int(with_shift_terms),
+                                               int(reduce_dt), ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
+                                               ws.red_visc, ws.red_vel],
+              device=model.device, block_dim=model.config.run.cuda_block_dim)
+
+
+# ---------------------------------------------------------------- 5. time step
 def time_step(model: Model, state: State, ws: Workspace, a: ParticleArrays):
     """Each tank's dt from its own criteria (0 for a tank at its end time or failed)."""
     wp.launch(ki.compute_time_step, model.n_tanks, inputs=[model.params, ws.red_acc, ws.red_visc, ws.red_vel, state.clock,
@@ -105,17 +138,17 @@ def time_step(model: Model, state: State, ws: Workspace, a: ParticleArrays):
               device=model.device)
 
 
-def body_motion(model: Model, state: State, control: Control, time_fraction: float):
+# ---------------------------------------------------------------- 6. bodies
+def bodies(model: Model, state: State, control: Control, ws: Workspace, a: ParticleArrays, time_fraction: float,
+           stage: int):
+    """Prescribed bodies' poses at t + time_fraction dt; hinged bodies' fluid torque from the last force
+    pass, then their hinge equation (one stage)."""
     if model.n_bodies == 0:
         return
     wp.launch(ki.prescribed_body_motion, model.n_bodies,
               inputs=[state.clock, model.bodies_per_tank, time_fraction, control.motion_kind, control.amp, control.omega, control.phase,
                       control.ramp_s, state.body_disp, state.body_angle, state.body_lin_vel, state.body_omega],
               device=model.device)
-
-
-def hinged_bodies(model: Model, state: State, control: Control, ws: Workspace, a: ParticleArrays, stage: int):
-    """Fluid torque on each hinged body from the last force pass, then its hinge equation (one stage)."""
     if not model.flap_bodies:
         return
     wp.launch(kb.hinge_torque_terms, model.n, inputs=[a.kind, a.pid, model.body_of, a.pos, ws.accel, a.mass,
@@ -129,50 +162,75 @@ def hinged_bodies(model: Model, state: State, control: Control, ws: Workspace, a
               device=model.device)
 
 
+# ---------------------------------------------------------------- 7. integrate (shifting applied, checks)
 def _body_inputs(model: Model, state: State):
     return [model.body_of, model.ref_pos, model.body_pivot, state.body_disp, state.body_angle,
             state.body_lin_vel, state.body_omega]
 
 
+def predictor(model: Model, state: State, ws: Workspace, b: ParticleArrays):
+    """Half step from t^n to t^n+1/2; the start-of-step values go to the *0 arrays."""
+    wp.launch(ki.symplectic_predictor, model.n, inputs=[model.params, state.clock, b.kind, b.pid, model.world,
+                                                         *_body_inputs(model, state), ws.drho_dt, ws.accel, b.pos, b.vel,
+                                                         b.rho, b.pos0, b.vel0, b.rho0],
+              device=model.device)
+
+
+def corrector(model: Model, state: State, ws: Workspace, a: ParticleArrays):
+    """Full step from t^n with the mid-step rates, shifting, checks."""
+    wp.launch(ki.symplectic_corrector, model.n, inputs=[model.params, state.clock, a.kind, a.pid, model.world, model.bounds,
+                                                         model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel,
+                                                         ws.grad_c, ws.div_r, a.pos, a.vel, a.rho, a.pos0, a.vel0, a.rho0,
+                                                         ws.fail_info, ws.fail_vals], device=model.device)
+
+
+def verlet(model: Model, state: State, ws: Workspace, b: ParticleArrays):
+    """Leapfrog (or Euler) update in the sorted buffer, shifting, checks."""
+    wp.launch(ki.verlet_update, model.n, inputs=[model.params, state.clock, state.steps, b.kind, b.pid, model.world,
+                                                  model.bounds, model.damping, *_body_inputs(model, state), ws.drho_dt,
+                                                  ws.accel, ws.grad_c, ws.div_r, b.pos, b.vel, b.rho, b.vel0, b.rho0,
+                                                  ws.fail_info, ws.fail_vals],
+              device=model.device)
+
+
+# ---------------------------------------------------------------- 8. clock
+def advance_clock(model: Model, state: State):
+    wp.launch(ki.advance_clock, model.n_tanks, inputs=[state.clock, state.steps], device=model.device)
+
+
+# ---------------------------------------------------------------- the steps
 def step_symplectic(model: Model, state: State, control: Control, ws: Workspace):
-    n, dev, p = model.n, model.device, model.params
     a, b = state.particles, ws.alt
     # Predictor: forces at t^n, time step from them, half step to t^n+1/2.
-    sort_into(model, a, b, ws, state)
-    interact(model, b, ws, with_shift_terms=False, reduce_dt=True)
+    sort_particles(model, a, b, ws, state)
+    equation_of_state(model, b, ws)
+    density_gradient(model, b, ws)
+    forces(model, b, ws, with_shift_terms=False, reduce_dt=True)
     time_step(model, state, ws, b)
-    body_motion(model, state, control, 0.5)
-    hinged_bodies(model, state, control, ws, b, kb.STAGE_PREDICT)
-    wp.launch(ki.symplectic_predictor, n, inputs=[p, state.clock, b.kind, b.pid, model.world, *_body_inputs(model, state),
-                                                   ws.drho_dt, ws.accel, b.pos, b.vel, b.rho, b.pos0, b.vel0, b.rho0],
-              device=dev)
+    bodies(model, state, control, ws, b, 0.5, kb.STAGE_PREDICT)
+    predictor(model, state, ws, b)
     # Corrector: forces at t^n+1/2 (with shifting sums), full step to t^n+1 from t^n.
-    sort_into(model, b, a, ws, state)
-    interact(model, a, ws, with_shift_terms=True, reduce_dt=False)
-    body_motion(model, state, control, 1.0)
-    hinged_bodies(model, state, control, ws, a, kb.STAGE_CORRECT)
-    wp.launch(ki.symplectic_corrector, n, inputs=[p, state.clock, a.kind, a.pid, model.world, model.bounds,
-                                                   model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel, ws.grad_c,
-                                                   ws.div_r, a.pos, a.vel, a.rho, a.pos0, a.vel0, a.rho0,
-                                                   ws.fail_info, ws.fail_vals], device=dev)
-    wp.launch(ki.advance_clock, model.n_tanks, inputs=[state.clock, state.steps], device=dev)
+    sort_particles(model, b, a, ws, state)
+    equation_of_state(model, a, ws)
+    density_gradient(model, a, ws)
+    forces(model, a, ws, with_shift_terms=True, reduce_dt=False)
+    bodies(model, state, control, ws, a, 1.0, kb.STAGE_CORRECT)
+    corrector(model, state, ws, a)
+    advance_clock(model, state)
 
 
 def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
-    n, dev, p = model.n, model.device, model.params
     a, b = state.particles, ws.alt
     # Forces at t^n, time step, leapfrog (or Euler) update in the sorted buffer, copied back.
-    sort_into(model, a, b, ws, state)
-    interact(model, b, ws, with_shift_terms=True, reduce_dt=True)
+    sort_particles(model, a, b, ws, state)
+    equation_of_state(model, b, ws)
+    density_gradient(model, b, ws)
+    forces(model, b, ws, with_shift_terms=True, reduce_dt=True)
     time_step(model, state, ws, b)
-    body_motion(model, state, control, 1.0)
-    hinged_bodies(model, state, control, ws, b, kb.STAGE_EULER)
-    wp.launch(ki.verlet_update, n, inputs=[p, state.clock, state.steps, b.kind, b.pid, model.world, model.bounds,
-                                            model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel, ws.grad_c, ws.div_r,
-                                            b.pos, b.vel, b.rho, b.vel0, b.rho0, ws.fail_info, ws.fail_vals],
-              device=dev)
+    bodies(model, state, control, ws, b, 1.0, kb.STAGE_EULER)
+    verlet(model, state, ws, b)
     a.assign_from(b)
-    wp.launch(ki.advance_clock, model.n_tanks, inputs=[state.clock, state.steps], device=dev)
+    advance_clock(model, state)
 
 
 STEPPERS = {"symplectic": step_symplectic, "verlet": step_verlet}

@@ -181,6 +181,16 @@ def check_fluid(i: int, x: wp.vec2d, v: wp.vec2, r: float, p: SphParams, bounds:
         report_failure(FAIL_WALL, i, r, x, w, fail_info, fail_vals, pid, clock)
 
 
+@wp.func
+def shifting_displacement(dx: wp.vec2, i: int, v: wp.vec2, dt: float, grad_c: wp.array(dtype=wp.vec2),
+                          div_r: wp.array(dtype=float), p: SphParams) -> wp.vec2:
+    """Particle shifting (Lind et al. 2012 form): dx + A h |v| dt grad C, away from the free surface
+    (div r below the threshold) and only where shifting is on."""
+    if p.shift_enabled != 0 and div_r[i] >= p.shift_fs_threshold:
+        return dx + grad_c[i] * (p.shift_coef * p.h * wp.length(v) * dt)
+    return dx
+
+
 @wp.kernel
 def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), kind: wp.array(dtype=wp.int32),
                          pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
@@ -242,8 +252,7 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
         zone = damping[w]
         v = (v0 + accel[i] * dt) * (settling_factor(clock[w, CLOCK_T], dt, p) * damping_factor(x0, dt, zone, p))
         dx = (v + v0) * (0.5 * dt)
-        if p.shift_enabled != 0 and div_r[i] >= p.shift_fs_threshold:
-            dx += grad_c[i] * (p.shift_coef * p.h * wp.length(v) * dt)
+        dx = shifting_displacement(dx, i, v, dt, grad_c, div_r, p)
         x = wp.vec2d(x0[0] + wp.float64(dx[0]), x0[1] + wp.float64(dx[1]))
         pos[i] = x
         vel[i] = v
@@ -292,8 +301,7 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
         vel[i] = v_new
         x = pos[i]
         dx = v * dt + a * (0.5 * dt * dt)
-        if p.shift_enabled != 0 and div_r[i] >= p.shift_fs_threshold:
-            dx += grad_c[i] * (p.shift_coef * p.h * wp.length(v) * dt)
+        dx = shifting_displacement(dx, i, v, dt, grad_c, div_r, p)
         xn = wp.vec2d(x[0] + wp.float64(dx[0]), x[1] + wp.float64(dx[1]))
         pos[i] = xn
         rho[i] = r_new

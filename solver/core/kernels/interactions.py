@@ -16,6 +16,81 @@ from .neighbours import cell_of_key, row_range
 wp.set_module_options({"fast_math": True})
 
 
+# ---------------------------------------------------------------- the physics terms of one pair (i, j)
+# gw = grad_i W_ij = r_ij f (f from wendland_grad_factor), v_ij = v_i - v_j, V_j = m_j / rho_j. The
+# force pass sums them over the neighbours; change a term here and every pass that uses it follows.
+
+@wp.func
+def continuity_term(mj: float, vij: wp.vec2, gw: wp.vec2) -> float:
+    """Continuity (eq. 9): m_j v_ij . grad_i W_ij, summed into d rho_i / dt."""
+    return mj * wp.dot(vij, gw)
+
+
+@wp.func
+def artificial_viscosity(vr: float, dot_rr2: float, ci: float, sound: wp.array(dtype=float), j: int, rhoi: float,
+                         rhoj: float, p: SphParams) -> float:
+    """Monaghan's Pi_ij (eq. 4): -alpha cbar mu / rhobar for approaching pairs (v_ij . r_ij < 0), else 0;
+    dot_rr2 = v_ij . r_ij / (r^2 + eta^2), mu = h dot_rr2."""
+    pi_visc = float(0.0)
+    if vr < 0.0:
+        cbar = 0.5 * (ci + sound[j])
+        mu = p.h * dot_rr2
+        pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
+    return pi_visc
+
+
+@wp.func
+def momentum_term(gw: wp.vec2, mj: float, press_i: float, press_j: float, pi_visc: float) -> wp.vec2:
+    """Momentum (eq. 2): m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij, subtracted from dv_i/dt."""
+    return gw * (mj * (press_i + press_j + pi_visc))
+
+
+@wp.func
+def ddt_molteni(rhoi: float, rhoj: float, f: float) -> float:
+    """psi_ij . grad_i W_ij of Molteni & Colagrossi (2009): 2 (rho_j - rho_i) r_ji / r^2 . gw = -2 (rho_j - rho_i) f."""
+    return -2.0 * (rhoj - rhoi) * f
+
+
+@wp.func
+def ddt_fourtakas(rhoi: float, rhoj: float, f: float, rij: wp.vec2, p: SphParams) -> float:
+    """Fourtakas et al. (2019): Molteni's term on the density difference less its hydrostatic part."""
+    rh = 1.0 + p.ddt_gz * rij[1]
+    drho_t = (rhoj - rhoi) - (p.rho0 * wp.pow(wp.max(rh, 0.0), 1.0 / EOS_GAMMA_F) - p.rho0)
+    return -2.0 * drho_t * f
+
+
+@wp.func
+def ddt_renormalized(rhoi: float, rhoj: float, f: float, gw: wp.vec2, gri: wp.vec2, grj: wp.vec2) -> float:
+    """Antuono et al. (2010), eq. (10): Molteni's term less the renormalised gradients' share."""
+    return ddt_molteni(rhoi, rhoj, f) - wp.dot(gri + grj, gw)
+
+
+@wp.func
+def density_diffusion_term(rhoi: float, rhoj: float, f: float, rij: wp.vec2, gw: wp.vec2, gri: wp.vec2,
+                           grad_rho: wp.array(dtype=wp.vec2), j: int, vol_j: float, p: SphParams) -> float:
+    """delta h c0 psi_ij . grad_i W_ij V_j of the configured variant (fluid pairs), summed into d rho_i / dt."""
+    psi_dot = float(0.0)
+    if p.ddt_kind == DDT_FOURTAKAS:
+        psi_dot = ddt_fourtakas(rhoi, rhoj, f, rij, p)
+    elif p.ddt_kind == DDT_RENORMALIZED:
+        psi_dot = ddt_renormalized(rhoi, rhoj, f, gw, gri, grad_rho[j])
+    else:
+        psi_dot = ddt_molteni(rhoi, rhoj, f)
+    return p.ddt_coef * psi_dot * vol_j
+
+
+@wp.func
+def shifting_gradient_term(gw: wp.vec2, vol_j: float) -> wp.vec2:
+    """Colour-function gradient of particle shifting: V_j grad_i W_ij."""
+    return gw * vol_j
+
+
+@wp.func
+def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
+    """-(r_ij . grad_i W_ij) V_j (subtracted): div r, below which a particle is at the free surface."""
+    return r2 * f * vol_j
+
+
 @wp.kernel
 def particle_eos(rho: wp.array(dtype=float), mass: wp.array(dtype=float), p: SphParams,
                  press_term: wp.array(dtype=float), sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
@@ -126,33 +201,18 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
             rhoj = rho[j]
             vol_j = volume[j]
             mj = vol_j * rhoj
-            drho += mj * wp.dot(vij, gw)
+            drho += continuity_term(mj, vij, gw)
             if not takes_force:
                 continue
-            # Momentum: pressure + Monaghan viscosity.
             vr = wp.dot(vij, rij)
-            pi_visc = float(0.0)
             dot_rr2 = vr / (r2 + p.eta2)
             visc_max = wp.max(visc_max, wp.abs(dot_rr2))
-            if vr < 0.0:
-                cbar = 0.5 * (ci + sound[j])
-                mu = p.h * dot_rr2
-                pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
-            acc -= gw * (mj * (pri + press_term[j] + pi_visc))
-            # Density diffusion between fluid particles (psi_ij . grad_i W_ij V_j).
+            acc -= momentum_term(gw, mj, pri, press_term[j], artificial_viscosity(vr, dot_rr2, ci, sound, j, rhoi, rhoj, p))
             if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
-                drho_t = rhoj - rhoi
-                if p.ddt_kind == DDT_FOURTAKAS:
-                    rh = 1.0 + p.ddt_gz * rij[1]
-                    drho_t -= p.rho0 * wp.pow(wp.max(rh, 0.0), 1.0 / EOS_GAMMA_F) - p.rho0
-                # r_ji . grad_i W = -r2 f ; 2 (rho_j - rho_i) r_ji / r2 . gw = -2 drho_t f
-                psi_dot = -2.0 * drho_t * f
-                if p.ddt_kind == DDT_RENORMALIZED:
-                    psi_dot -= wp.dot(gri + grad_rho[j], gw)
-                drho += p.ddt_coef * psi_dot * vol_j
+                drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
             if with_shift_terms != 0 and is_fluid:
-                gc += gw * vol_j
-                divr -= r2 * f * vol_j
+                gc += shifting_gradient_term(gw, vol_j)
+                divr -= shifting_divergence_term(r2, f, vol_j)
     drho_dt[i] = drho
     if is_fluid:
         acc += p.gravity

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from ..config import GRAVITY_M_S2, RHO0_KG_M3
 from ..flume.analysis import harmonic_fit
 
 
@@ -115,6 +116,34 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
             "theta_amplitude_rad": [float(a) for a in amps],
             "theta_amplitude_detrended_rad": [float(a) for a in amps_detrended],
             "power_history": power_history(t, energy, period_s, steady_from_s, max_periods)}
+
+
+def flap_power_summary(t, angle, energy, damping, scene, eta=None, rho0: float = RHO0_KG_M3,
+                       g: float = GRAVITY_M_S2) -> dict:
+    """Power and capture factor of the flaps of a wave scene over the last whole periods (at most 5),
+    none of them before the waves reach the last flap (+ 2 T to settle); with the gauge records ``eta``
+    also the incident height measured by the reflection array and the capture factor on it."""
+    from ..flume.analysis import arrival_time_s, incident_reflected
+    from ..flume.wave_theory import energy_flux
+
+    sc, T = scene, scene.period_s
+    steady = arrival_time_s(sc, max(sc.flaps_x_m))
+    out = power_summary(t, angle, energy, damping, T, min(steady, t[-1] - 2 * T))
+    if out["power_periods"] == 0:
+        return out
+    out["power_window_steady"] = bool(out["power_window_s"][0] >= steady - 1e-9)  # False: a short run
+    mean_power = np.array(out["mean_power_w"])
+    flux = sc.energy_flux_w_m  # E_i C_g with the target height, B = 1 m
+    out.update({"capture_factor": float(mean_power.sum() / flux),
+                "capture_factor_per_flap": [float(v / flux) for v in mean_power],
+                "incident_energy_flux_w_m": flux})
+    r = incident_reflected(t, eta, sc, 2 * np.pi / sc.wavelength_m) if eta is not None else None
+    if r is not None:
+        h_inc = 2 * r["incident_amplitude_m"]
+        flux_meas = float(energy_flux(h_inc, T, sc.depth_m, rho0, g))
+        out.update({"incident_height_measured_m": h_inc, "reflection_coefficient_flaps": r["reflection_coefficient"],
+                    "capture_factor_measured_height": float(mean_power.sum() / flux_meas)})
+    return out
 
 
 def first_swing(t: np.ndarray, theta: np.ndarray) -> dict:

@@ -181,3 +181,12 @@ def linear_response(f: FlapsConfig, depth_m: float, height_m: float, period_s: f
             "capture_factor_at_optimal_damping": 0.5 * optimal * omega**2 * theta_opt**2 / flux,
             "source": "linear potential flow, thin flap from the hinge to the surface (200 evanescent modes), "
                       "Haskind excitation; no viscous or nonlinear losses"}
+
+
+def isolated_flap_reference(f: FlapsConfig, scene, dampings) -> list | None:
+    """:func:`linear_response` of each flap as if it were alone in the scene's target wave, at its damping
+    ``dampings[i]`` (summary fields only); None for a submerged flap."""
+    refs = [linear_response(f, scene.depth_m, scene.height_m, scene.period_s, float(nu)) for nu in dampings]
+    if any(r is None for r in refs):
+        return None
+    return [{k: r[k] for k in ("theta_amplitude_rad", "mean_power_w", "capture_factor", "source")} for r in refs]

@@ -1,5 +1,5 @@
-"""Analysis of wave-gauge records (numpy): harmonic fit, zero crossings, wavelength, reflection,
-spectral height (Hm0, Tp).
+"""Analysis of wave-gauge records (numpy): harmonic fit, zero crossings, wavelength, reflection, arrival time,
+spectral height (Hm0, Tp), and the summaries of a wave scene's records (regular, irregular, height profile).
 
 Convention: a record eta(t) is fitted as a0 + Re(sum_n A_n exp(i n omega t)); an incident wave
 Re(a_I exp(i(omega t - k x))) has the complex amplitude a_I exp(-i k x) at gauge x.
@@ -85,3 +85,130 @@ def spectral_height(t_s, eta_m) -> tuple[float, float]:
     f = np.fft.rfftfreq(len(eta), dt)
     m0 = np.sum(spec[1:]) * (f[1] - f[0])
     return 4 * math.sqrt(m0), 1.0 / f[1 + np.argmax(spec[1:])]
+
+
+# ---------------------------------------------------------------- records of a wave scene
+# ``scene``: a solver.flume.wave_scene.WaveScene (period, ramp, group velocity, gauges, target height).
+
+def arrival_time_s(scene, x_m: float, settle_periods: int = 2) -> float:
+    """When the generated wave has reached x (m from the paddle) and settled: ramp + x / c_g + 2 T (s)."""
+    return scene.ramp_s + x_m / scene.group_velocity_m_s + settle_periods * scene.period_s
+
+
+def incident_reflected(t, eta, scene, wavenumber: float, gauges=None) -> dict | None:
+    """Incident and reflected first-harmonic amplitudes (``reflection``) over the whole periods from the
+    wave's arrival at the first of ``gauges`` (default: the scene's reflection array); None where fewer
+    than 2 gauges or 2 periods."""
+    refl = scene.reflection_gauges if gauges is None else gauges
+    T = scene.period_s
+    if len(refl) < 2:
+        return None
+    w = whole_periods_window(t, T, arrival_time_s(scene, scene.gauges_x_m[refl[0]]), t[-1] + 1e-9)
+    if not (w.sum() > 2 and (t[w][-1] - t[w][0]) >= 2 * T - 1e-6):
+        return None
+    xs = np.array(scene.gauges_x_m)[refl]
+    amps1 = np.array([harmonic_fit(t[w], eta[w, g], T)[1][0] for g in refl])
+    return reflection(xs, amps1, wavenumber)
+
+
+def height_profile(t, eta, vol, scene) -> dict:
+    """First- and second-harmonic heights along the tank at the scene's profile gauges (columns of eta,
+    vol), each gauge from its own arrival + 2 T.
+
+    A free second harmonic (first-order generation) beats with the bound one, so the 2 omega
+    height oscillates along the tank; with second-order generation it stays near the Stokes value.
+    """
+    sc = scene
+    T = sc.period_s
+    rows = {"x_m": [], "height_m": [], "height_volume_m": [], "second_harmonic_height_m": []}
+    first = []
+    for i, x in enumerate(sc.profile_gauges_x_m):
+        w = whole_periods_window(t, T, arrival_time_s(sc, x), t[-1] + 1e-9)
+        if w.sum() < 2 or (t[w][-1] - t[w][0]) < 2 * T - 1e-6 or np.isnan(eta[w, i]).any():
+            continue
+        fit, fit_v = harmonic_fit(t[w], eta[w, i], T), harmonic_fit(t[w], vol[w, i], T)
+        rows["x_m"].append(float(x))
+        rows["height_m"].append(float(2 * abs(fit[1][0])))
+        rows["height_volume_m"].append(float(2 * abs(fit_v[1][0])))
+        rows["second_harmonic_height_m"].append(float(2 * abs(fit[1][1])))
+        first.append(fit[1][0])
+    k, d, H = 2 * np.pi / sc.wavelength_m, sc.depth_m, sc.height_m
+    rows["stokes_second_harmonic_height_m"] = float(
+        2 * k * H**2 / 16 * np.cosh(k * d) * (2 + np.cosh(2 * k * d)) / np.sinh(k * d) ** 3)
+    # Wavelength from the phase slope over every profile gauge from L/2 on (local modes have decayed).
+    far = [i for i, x in enumerate(rows["x_m"]) if x >= 0.5 * sc.wavelength_m - 1e-9]
+    if len(far) >= 2:
+        k_meas = wavenumber_from_phase(np.array(rows["x_m"])[far], np.array(first)[far])
+        rows["wavelength_m"] = float(2 * np.pi / k_meas)
+    return rows
+
+
+def regular_wave_summary(t, eta, eta_v, profile_eta, profile_volume, scene, g: float) -> dict:
+    """Height at the structure gauge (harmonic fit and zero crossings, both gauge readings), wavelength and
+    reflection from the reflection array, the height profile along the tank, over the whole periods
+    from the wave's arrival at the structure to the end of the record."""
+    from .wave_theory import stokes_wavelength
+
+    sc = scene
+    T = sc.period_s
+    out = {}
+    window = whole_periods_window(t, T, arrival_time_s(sc, sc.structure_x_m), t[-1] + 1e-9)
+    n_periods = int(round((t[window][-1] - t[window][0]) / T)) if window.sum() > 1 else 0
+    out["analysis_window_s"] = [float(t[window][0]), float(t[window][-1])] if n_periods else None
+    out["analysis_periods"] = n_periods
+    if n_periods < 2 or np.isnan(eta[window]).any():
+        out["analysis_note"] = "run too short (or a gauge ran dry) for a steady window of 2 whole periods"
+        return out
+    tw = t[window]
+    sg = sc.structure_gauge
+    fits = [harmonic_fit(tw, eta[window, gi], T) for gi in range(eta.shape[1])]
+    amps1 = np.array([f[1][0] for f in fits])
+    fit_v = harmonic_fit(tw, eta_v[window, sg], T)
+    h_struct = 2 * abs(amps1[sg])
+    heights, _ = zero_up_crossing(tw, eta[window, sg])
+    k_lin = 2 * np.pi / sc.wavelength_m
+    out.update({
+        "wave_height_structure_m": float(h_struct),
+        "wave_height_structure_zero_crossing_m": float(np.mean(heights)) if len(heights) else None,
+        "wave_height_error": float(h_struct / sc.height_m - 1),
+        "wave_height_structure_volume_m": float(2 * abs(fit_v[1][0])),
+        "wave_height_error_volume": float(2 * abs(fit_v[1][0]) / sc.height_m - 1),
+        "second_harmonic_ratio": float(abs(fits[sg][1][1]) / abs(amps1[sg])),
+        "mean_level_structure_m": float(fits[sg][0]),
+        "mean_level_structure_volume_m": float(fit_v[0]),
+    })
+    refl = sc.reflection_gauges
+    if len(refl) >= 2:
+        xs = np.array(sc.gauges_x_m)[refl]
+        k_meas = wavenumber_from_phase(xs, amps1[refl])
+        r = reflection(xs, amps1[refl], k_meas)
+        out.update({"wavelength_m": float(2 * np.pi / k_meas), "wavelength_linear_m": sc.wavelength_m,
+                    "wavelength_error": float(k_lin / k_meas - 1), "reflection": r,
+                    "reflection_coefficient": r["reflection_coefficient"]})
+    prof = out["profile"] = height_profile(t, profile_eta, profile_volume, sc)
+    L_stokes = stokes_wavelength(sc.height_m, T, sc.depth_m, g)
+    L_open = stokes_wavelength(sc.height_m, T, sc.depth_m, g, closed_flume=False)
+    out["wavelength_stokes_m"] = {"closed_flume": L_stokes, "no_return_current": L_open}
+    if "wavelength_m" in prof:
+        out["wavelength_profile_m"] = prof["wavelength_m"]
+        out["wavelength_profile_error"] = prof["wavelength_m"] / sc.wavelength_m - 1
+    return out
+
+
+def irregular_wave_summary(t, eta, eta_v, scene) -> dict:
+    """Hm0 and Tp at the structure gauge from the wave's arrival there (a JONSWAP record)."""
+    sc = scene
+    t_arrive = arrival_time_s(sc, sc.structure_x_m)
+    window = t >= t_arrive
+    out = {"analysis_window_s": [float(t[window][0]), float(t[-1])] if window.sum() > 1 else None}
+    if window.sum() < 16 or (t[-1] - t_arrive) < 10 * sc.period_s:
+        out["analysis_note"] = "a JONSWAP record needs at least 10 peak periods after the waves arrive"
+        return out
+    sg = sc.structure_gauge
+    hm0, tp = spectral_height(t[window], eta[window, sg])
+    hm0_v, _ = spectral_height(t[window], eta_v[window, sg])
+    out.update({"hm0_structure_m": hm0, "hm0_error": hm0 / sc.height_m - 1, "tp_structure_s": tp,
+                "hm0_structure_volume_m": hm0_v, "hm0_error_volume": hm0_v / sc.height_m - 1,
+                "analysis_note": "Hm0 = 4 sqrt(m0) of the gauge periodogram; one realisation, so expect "
+                                 "sampling scatter of several % on short records"})
+    return out

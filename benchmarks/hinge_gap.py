@@ -13,21 +13,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import sys
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-from solver.running import output  # noqa: E402
+from solver.running import output
 from solver.bodies import flaps
-from solver.config import load_config  # noqa: E402
-from solver.errors import ConfigError, SimulationDiverged  # noqa: E402
-from solver.core.constants import KIND_FLUID  # noqa: E402
-from solver.core.simulator import Simulator  # noqa: E402
-from solver.scene.build import build_scene  # noqa: E402
+from solver.config import load_config
+from solver.errors import ConfigError, SimulationDiverged
+from solver.core.constants import KIND_FLUID
+from solver.core.simulator import Simulator
+from solver.scene.build import build_scene
 
 
 def scene(dp: float, angle: float, duration: float, seal: bool, length_m: float):

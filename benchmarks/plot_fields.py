@@ -17,11 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from solver.core.constants import KIND_FLUID  # noqa: E402
-from solver.running import output  # noqa: E402
-from solver.running.vtk import read_particles_vtk  # noqa: E402
+from solver.core.constants import KIND_FLUID
+from solver.running import output
+from solver.running.vtk import read_particles_vtk
 
 
 def load(path: Path) -> dict:

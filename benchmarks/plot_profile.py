@@ -11,9 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from solver.running import output  # noqa: E402
+from solver.running import output
 def main(argv: list[str]) -> int:
     if len(argv) < 2:
         print(__doc__)

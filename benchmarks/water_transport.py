@@ -18,15 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from solver.running import output  # noqa: E402
-from solver.config import load_config  # noqa: E402
-from solver.bodies.flap_power import period_means  # noqa: E402
-from solver.core.constants import CLOCK_T, KIND_FLUID  # noqa: E402
-from solver.running.runner import CHECKPOINT, read_checkpoint  # noqa: E402
-from solver.scene.tank import build_tank  # noqa: E402
-from solver.scene.build import resolve_wave_scene  # noqa: E402
+from solver.running import output
+from solver.config import load_config
+from solver.bodies.flap_power import period_means
+from solver.core.constants import CLOCK_T, KIND_FLUID
+from solver.running.runner import CHECKPOINT, read_checkpoint
+from solver.scene.tank import build_tank
+from solver.scene.build import resolve_wave_scene
 
 
 def final_fluid_x(path: Path, n_per_tank: int) -> tuple[np.ndarray, float | None]:

@@ -7,9 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from solver.flume.wave_theory import stokes_wavelength  # noqa: E402
+from solver.flume.wave_theory import stokes_wavelength
 
 
 def main(argv: list[str]) -> int:

@@ -1,16 +1,11 @@
 """The flap convergence sweep's collection, Richardson rows and table on synthetic summaries."""
 
-import importlib.util
 import json
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path("benchmarks").resolve()))
-spec = importlib.util.spec_from_file_location("flap_convergence", Path("benchmarks/flap_convergence.py"))
-fc = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(fc)
+from solver.studies import flap_convergence as fc
 
 
 def fake_run(folder: Path, dp: float, power: float, theta: float, detrended: float | None = None):

@@ -19,6 +19,7 @@ ALLOWED = {
     "scene": {"config", "errors", "core.constants", "core.layout", "flume", "bodies"},
     "cases": {"config", "errors", "core.constants", "flume", "bodies"},
     "running": {"config", "errors", "core", "flume", "bodies", "scene", "cases"},
+    "studies": {"config", "errors", "core", "flume", "bodies", "scene", "cases", "running"},
     "cli": {"config", "errors", "running"},
     "__init__": {"config", "errors", "core.simulator", "scene.build"},
 }

@@ -1,7 +1,6 @@
 """benchmarks/period_table.py on synthetic run folders: periods aligned to the run's end, the change
 between two runs, and a clear error for a missing flap."""
 
-import importlib.util
 import json
 import math
 import shutil
@@ -10,9 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-spec = importlib.util.spec_from_file_location("period_table", Path("benchmarks/period_table.py"))
-pt = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(pt)
+from solver.studies import period_table as pt
 
 TINY = Path("configs/tiny/single_flap.yaml")  # T = 0.8 s, duration 2.0 s
 

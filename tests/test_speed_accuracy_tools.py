@@ -1,14 +1,11 @@
 """The sweep's Richardson extrapolation and table on synthetic data (no simulation)."""
 
-import importlib.util
 import json
 from pathlib import Path
 
 import pytest
 
-spec = importlib.util.spec_from_file_location("speed_accuracy", Path("benchmarks/speed_accuracy.py"))
-sa = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(sa)
+from solver.studies import speed_accuracy as sa
 
 
 def test_richardson_recovers_limit_and_order_with_uneven_spacing():

@@ -1,7 +1,7 @@
 """Warm starts: the wave field after the transient, simulated once per scene and kept.
 
 A flap scene is run from still water through the paddle's ramp, the travel of the waves to the last
-flap and two periods of settling (the rule that starts the power window in solver/cases/), then on
+flap and two periods of settling (solver.flume.analysis.arrival_time_s, the rule that starts the power window), then on
 through one more wave period, taking a snapshot of the tank at ``phases`` evenly spaced instants.
 The snapshots are cached in memory (per process) and on disk as one npz per scene, keyed by a hash
 of the resolved config, the device kind, the number of phases and the warm-up time.
@@ -24,7 +24,9 @@ _MEMORY: dict[str, "WarmStart"] = {}
 
 def warmup_time_s(scene) -> float:
     """Ramp + travel of the waves to the last flap at the group velocity + 2 periods (s)."""
-    return scene.ramp_s + max(scene.flaps_x_m) / scene.group_velocity_m_s + 2 * scene.period_s
+    from solver.flume.analysis import arrival_time_s
+
+    return arrival_time_s(scene, max(scene.flaps_x_m))
 
 
 def clean_window_s(scene, warm_time_s: float) -> float:

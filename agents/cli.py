@@ -1,0 +1,34 @@
+"""The ``owsc`` command: the solver's commands and those that run policies through the env.
+
+``owsc run | grid | bench | config-table`` are the solver's (solver.cli, which knows nothing of the
+env); ``owsc evaluate | train | search | compare`` are the agents' (agents.evaluate, .train, .search, .compare). Only the chosen command's module is imported,
+so ``owsc run`` loads no Gymnasium.
+"""
+
+from __future__ import annotations
+
+import sys
+
+AGENT_COMMANDS = {"evaluate": "agents.evaluate", "train": "agents.train", "search": "agents.search",
+                  "compare": "agents.compare"}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in AGENT_COMMANDS:
+        import importlib
+
+        command = importlib.import_module(AGENT_COMMANDS[argv[0]])
+        return command.main(argv[1:])
+    from solver.cli import main as solver_main
+
+    if not argv or argv[0] in ("-h", "--help"):
+        print("owsc evaluate CONFIG --policy constant|classical|RUN_DIR ...: a policy through the env (owsc evaluate -h)\n"
+              "owsc train CONFIG --algo ppo|sac ...: an SB3 agent on a batch of tanks (owsc train -h)\n"
+              "owsc search CONFIG --controller constant|switched ...: the best damping, one batched episode (owsc search -h)\n"
+              "owsc compare CONFIG --policy SPEC ...: several policies on identical starts, gains and charts (owsc compare -h)\n")
+    return solver_main(argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

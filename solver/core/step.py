@@ -163,15 +163,18 @@ def bodies(model: Model, state: State, control: Control, ws: Workspace, a: Parti
 
 
 # ---------------------------------------------------------------- 7. integrate (shifting applied, checks)
-def _body_inputs(model: Model, state: State):
-    return [model.body_of, model.ref_pos, model.body_pivot, state.body_disp, state.body_angle,
-            state.body_lin_vel, state.body_omega]
+def _body_poses(model: Model, state: State) -> ki.BodyPoses:
+    poses = ki.BodyPoses()
+    poses.body_of, poses.ref_pos, poses.pivot = model.body_of, model.ref_pos, model.body_pivot
+    poses.disp, poses.angle = state.body_disp, state.body_angle
+    poses.lin_vel, poses.omega = state.body_lin_vel, state.body_omega
+    return poses
 
 
 def predictor(model: Model, state: State, ws: Workspace, b: ParticleArrays):
     """Half step from t^n to t^n+1/2; the start-of-step values go to the *0 arrays."""
     wp.launch(ki.symplectic_predictor, model.n, inputs=[model.params, state.clock, b.kind, b.pid, model.world,
-                                                         *_body_inputs(model, state), ws.drho_dt, ws.accel, b.pos, b.vel,
+                                                         _body_poses(model, state), ws.drho_dt, ws.accel, b.pos, b.vel,
                                                          b.rho, b.pos0, b.vel0, b.rho0],
               device=model.device)
 
@@ -179,7 +182,7 @@ def predictor(model: Model, state: State, ws: Workspace, b: ParticleArrays):
 def corrector(model: Model, state: State, ws: Workspace, a: ParticleArrays):
     """Full step from t^n with the mid-step rates, shifting, checks."""
     wp.launch(ki.symplectic_corrector, model.n, inputs=[model.params, state.clock, a.kind, a.pid, model.world, model.bounds,
-                                                         model.damping, *_body_inputs(model, state), ws.drho_dt, ws.accel,
+                                                         model.damping, _body_poses(model, state), ws.drho_dt, ws.accel,
                                                          ws.grad_c, ws.div_r, a.pos, a.vel, a.rho, a.pos0, a.vel0, a.rho0,
                                                          ws.fail_info, ws.fail_vals], device=model.device)
 
@@ -187,7 +190,7 @@ def corrector(model: Model, state: State, ws: Workspace, a: ParticleArrays):
 def verlet(model: Model, state: State, ws: Workspace, b: ParticleArrays):
     """Leapfrog (or Euler) update in the sorted buffer, shifting, checks."""
     wp.launch(ki.verlet_update, model.n, inputs=[model.params, state.clock, state.steps, b.kind, b.pid, model.world,
-                                                  model.bounds, model.damping, *_body_inputs(model, state), ws.drho_dt,
+                                                  model.bounds, model.damping, _body_poses(model, state), ws.drho_dt,
                                                   ws.accel, ws.grad_c, ws.div_r, b.pos, b.vel, b.rho, b.vel0, b.rho0,
                                                   ws.fail_info, ws.fail_vals],
               device=model.device)

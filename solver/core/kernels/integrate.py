@@ -154,17 +154,27 @@ def body_point_velocity(x: wp.vec2d, pivot: wp.vec2d, disp: wp.vec2d, lin_vel: w
     return lin_vel + wp.vec2(omega * rz, -omega * rx)
 
 
+@wp.struct
+class BodyPoses:
+    """Each body's pose and rate, and which body each particle belongs to: what moves a boundary particle."""
+
+    body_of: wp.array(dtype=wp.int32)  # per particle id (-1: none)
+    ref_pos: wp.array(dtype=wp.vec2d)  # per particle id: position in the body frame (angle 0)
+    pivot: wp.array(dtype=wp.vec2d)  # per body
+    disp: wp.array(dtype=wp.vec2d)
+    angle: wp.array(dtype=wp.float64)
+    lin_vel: wp.array(dtype=wp.vec2)
+    omega: wp.array(dtype=float)
+
+
 @wp.func
-def move_boundary(i: int, pid: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
-                  ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
-                  body_disp: wp.array(dtype=wp.vec2d), body_angle: wp.array(dtype=wp.float64),
-                  body_lin_vel: wp.array(dtype=wp.vec2), body_omega: wp.array(dtype=float),
-                  pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2)):
+def move_boundary(i: int, pid: wp.array(dtype=wp.int32), bodies: BodyPoses, pos: wp.array(dtype=wp.vec2d),
+                  vel: wp.array(dtype=wp.vec2)):
     q = pid[i]
-    b = body_of[q]
-    x = body_point(ref_pos[q], body_pivot[b], body_disp[b], body_angle[b])
+    b = bodies.body_of[q]
+    x = body_point(bodies.ref_pos[q], bodies.pivot[b], bodies.disp[b], bodies.angle[b])
     pos[i] = x
-    vel[i] = body_point_velocity(x, body_pivot[b], body_disp[b], body_lin_vel[b], body_omega[b])
+    vel[i] = body_point_velocity(x, bodies.pivot[b], bodies.disp[b], bodies.lin_vel[b], bodies.omega[b])
 
 
 @wp.func
@@ -193,10 +203,7 @@ def shifting_displacement(dx: wp.vec2, i: int, v: wp.vec2, dt: float, grad_c: wp
 
 @wp.kernel
 def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), kind: wp.array(dtype=wp.int32),
-                         pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32), body_of: wp.array(dtype=wp.int32),
-                         ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
-                         body_disp: wp.array(dtype=wp.vec2d), body_angle: wp.array(dtype=wp.float64),
-                         body_lin_vel: wp.array(dtype=wp.vec2), body_omega: wp.array(dtype=float),
+                         pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32), bodies: BodyPoses,
                          drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
                          pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                          pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float)):
@@ -220,17 +227,14 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
     else:
         rho[i] = wp.max(r + half * drho_dt[i], p.rho0)
         if k == KIND_MOVING or k == KIND_HINGED:
-            move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
-                          body_omega, pos, vel)
+            move_boundary(i, pid, bodies, pos, vel)
 
 
 @wp.kernel
 def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), kind: wp.array(dtype=wp.int32),
                          pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32),
                          bounds: wp.array(dtype=wp.vec4d), damping: wp.array(dtype=wp.vec2d),
-                         body_of: wp.array(dtype=wp.int32), ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
-                         body_disp: wp.array(dtype=wp.vec2d), body_angle: wp.array(dtype=wp.float64),
-                         body_lin_vel: wp.array(dtype=wp.vec2), body_omega: wp.array(dtype=float),
+                         bodies: BodyPoses,
                          drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
                          grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                          pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
@@ -261,17 +265,13 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
     else:
         rho[i] = wp.max(r, p.rho0)
         if k == KIND_MOVING or k == KIND_HINGED:
-            move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
-                          body_omega, pos, vel)
+            move_boundary(i, pid, bodies, pos, vel)
 
 
 @wp.kernel
 def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps: wp.array(dtype=wp.int32),
                   kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32),
-                  bounds: wp.array(dtype=wp.vec4d), damping: wp.array(dtype=wp.vec2d), body_of: wp.array(dtype=wp.int32),
-                  ref_pos: wp.array(dtype=wp.vec2d), body_pivot: wp.array(dtype=wp.vec2d),
-                  body_disp: wp.array(dtype=wp.vec2d), body_angle: wp.array(dtype=wp.float64),
-                  body_lin_vel: wp.array(dtype=wp.vec2), body_omega: wp.array(dtype=float),
+                  bounds: wp.array(dtype=wp.vec4d), damping: wp.array(dtype=wp.vec2d), bodies: BodyPoses,
                   drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
                   grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                   pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
@@ -310,5 +310,4 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
         rho_prev[i] = r
         rho[i] = wp.max(r_new, p.rho0)
         if k == KIND_MOVING or k == KIND_HINGED:
-            move_boundary(i, pid, body_of, ref_pos, body_pivot, body_disp, body_angle, body_lin_vel,
-                          body_omega, pos, vel)
+            move_boundary(i, pid, bodies, pos, vel)

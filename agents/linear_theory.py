@@ -1,11 +1,11 @@
-"""The linear-theory optimum constant PTO damping of a scene's flap (solver.flaps' potential flow).
+"""The linear-theory optimum constant PTO damping of a scene's flap (solver.bodies.flap_theory's potential flow).
 
 For a hinged flap in linear theory, theta = X / (C - omega^2 (I + A) + i omega (B + nu)), so the mean
 power P = nu omega^2 |theta|^2 / 2 is largest at nu_opt = sqrt(B^2 + (omega (I + A) - C / omega)^2)
-(N m s/rad per m), with I the flap's inertia about the hinge (solver.flaps.properties), A and B the
+(N m s/rad per m), with I the flap's inertia about the hinge (solver.bodies.flaps.properties), A and B the
 added inertia and radiation damping of a thin flap from the hinge to the surface radiating both ways
-(solver.flaps.radiation_coefficients, 200 evanescent modes) and C the hydrostatic restoring moment
-of buoyancy less weight (solver.flaps.hydrostatics); solver.flaps.linear_response evaluates them.
+(solver.bodies.flap_theory.radiation_coefficients, 200 evanescent modes) and C the hydrostatic restoring moment
+of buoyancy less weight (solver.bodies.flap_theory.hydrostatics); solver.bodies.flap_theory.linear_response evaluates them.
 In an irregular sea the optimum is taken at the peak period (waves.period_s = Tp).
 """
 
@@ -17,7 +17,8 @@ import math
 def linear_optimum(config, scene) -> dict | None:
     """nu_opt and its pieces for the resolved ``config`` (its flaps, depth) in the wave ``scene``
     (height, period); None where the flap is submerged (the radiation model needs it to reach the surface)."""
-    from solver.flaps import linear_response, properties
+    from solver.bodies.flap_theory import linear_response
+    from solver.bodies.flaps import properties
 
     f, depth = config.flaps, config.tank.water_depth_m
     r = linear_response(f, depth, scene.height_m, scene.period_s, 1.0)

@@ -197,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = _parser()
     args = parser.parse_args(argv)
-    from solver import output
+    from solver.running import output
     from solver.errors import ConfigError
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 

@@ -96,8 +96,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{v['env_steps_per_s']:.2f} env steps/s, env overhead {100 * v['env_overhead']:.1f} %, "
               f"{v['solver_steps_per_control_step']:.0f} solver steps, {v['particle_steps_per_s']:.3g} particle-steps/s")
     if args.out:
-        from solver import output
-
+        from solver.running import output
         output.write_json(args.out, res)
     return 0
 

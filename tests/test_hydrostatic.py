@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from solver.runner import run_case
+from solver.running.runner import run_case
 from helpers import hydrostatic
 
 
@@ -29,11 +29,12 @@ def test_tank_far_from_origin_behaves_like_tank_at_origin():
     Over 0.02 s of settled still water particles move about 1e-6 m, below one float32 step at
     20 m (1.9e-6 m): float32 coordinates would freeze or quantise that motion.
     """
-    from solver.simulator import Simulator
+    from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     steps = []
     for x0 in (0.0, 20.0):
-        sim = Simulator(hydrostatic(f"tank.x0_m={x0}", "settling.duration_s=0.3"), "cpu")
+        sim = Simulator(build_scene(hydrostatic(f"tank.x0_m={x0}", "settling.duration_s=0.3")), "cpu")
         sim.advance_to(0.3)
         start = sim.particles()["pos"].copy()
         sim.advance_to(0.32)
@@ -49,11 +50,12 @@ def test_tank_far_from_origin_behaves_like_tank_at_origin():
 
 def test_gauges_read_still_water():
     """Both gauge readings of a still tank: the C = 1/2 surface at the depth, the column integral = depth."""
-    from solver.wave_gauges import surface_from_colour
-    from solver.simulator import Simulator
+    from solver.flume.gauges import surface_from_colour
+    from solver.core.simulator import Simulator
+    from solver.scene.build import build_scene
 
     cfg = hydrostatic("settling.duration_s=0.2", "run.duration_s=0.5")
-    sim = Simulator(cfg, "cpu")
+    sim = Simulator(build_scene(cfg), "cpu")
     d, dp = sim.model.layout.water_depth_m, cfg.sph.dp
     xs = [0.1, 0.2, 0.3]
     for t in (0.0, 0.3):

@@ -1,0 +1,227 @@
+"""Particle interaction passes: the renormalised density gradient and the force pass.
+
+Both gather: each thread owns one particle and loops over its neighbours, writing only its own
+results (no atomics on particle data).
+"""
+
+import warp as wp
+
+from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED
+from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, REDUCE_SLOTS, SphParams,
+                     eos_pressure, rel_pos, sound_speed, wendland_grad_factor)
+from .neighbours import cell_of_key, row_range
+
+# The neighbour passes are arithmetic-bound; approximate division and sqrt are accurate enough
+# (a few ulp) for SPH sums and markedly cheaper on the GPU.
+wp.set_module_options({"fast_math": True})
+
+
+# ---------------------------------------------------------------- the physics terms of one pair (i, j)
+# gw = grad_i W_ij = r_ij f (f from wendland_grad_factor), v_ij = v_i - v_j, V_j = m_j / rho_j. The
+# force pass sums them over the neighbours; change a term here and every pass that uses it follows.
+
+@wp.func
+def continuity_term(mj: float, vij: wp.vec2, gw: wp.vec2) -> float:
+    """Continuity (eq. 9): m_j v_ij . grad_i W_ij, summed into d rho_i / dt."""
+    return mj * wp.dot(vij, gw)
+
+
+@wp.func
+def artificial_viscosity(vr: float, dot_rr2: float, ci: float, sound: wp.array(dtype=float), j: int, rhoi: float,
+                         rhoj: float, p: SphParams) -> float:
+    """Monaghan's Pi_ij (eq. 4): -alpha cbar mu / rhobar for approaching pairs (v_ij . r_ij < 0), else 0;
+    dot_rr2 = v_ij . r_ij / (r^2 + eta^2), mu = h dot_rr2."""
+    pi_visc = float(0.0)
+    if vr < 0.0:
+        cbar = 0.5 * (ci + sound[j])
+        mu = p.h * dot_rr2
+        pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
+    return pi_visc
+
+
+@wp.func
+def momentum_term(gw: wp.vec2, mj: float, press_i: float, press_j: float, pi_visc: float) -> wp.vec2:
+    """Momentum (eq. 2): m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij, subtracted from dv_i/dt."""
+    return gw * (mj * (press_i + press_j + pi_visc))
+
+
+@wp.func
+def ddt_molteni(rhoi: float, rhoj: float, f: float) -> float:
+    """psi_ij . grad_i W_ij of Molteni & Colagrossi (2009): 2 (rho_j - rho_i) r_ji / r^2 . gw = -2 (rho_j - rho_i) f."""
+    return -2.0 * (rhoj - rhoi) * f
+
+
+@wp.func
+def ddt_fourtakas(rhoi: float, rhoj: float, f: float, rij: wp.vec2, p: SphParams) -> float:
+    """Fourtakas et al. (2019): Molteni's term on the density difference less its hydrostatic part."""
+    rh = 1.0 + p.ddt_gz * rij[1]
+    drho_t = (rhoj - rhoi) - (p.rho0 * wp.pow(wp.max(rh, 0.0), 1.0 / EOS_GAMMA_F) - p.rho0)
+    return -2.0 * drho_t * f
+
+
+@wp.func
+def ddt_renormalized(rhoi: float, rhoj: float, f: float, gw: wp.vec2, gri: wp.vec2, grj: wp.vec2) -> float:
+    """Antuono et al. (2010), eq. (10): Molteni's term less the renormalised gradients' share."""
+    return ddt_molteni(rhoi, rhoj, f) - wp.dot(gri + grj, gw)
+
+
+@wp.func
+def density_diffusion_term(rhoi: float, rhoj: float, f: float, rij: wp.vec2, gw: wp.vec2, gri: wp.vec2,
+                           grad_rho: wp.array(dtype=wp.vec2), j: int, vol_j: float, p: SphParams) -> float:
+    """delta h c0 psi_ij . grad_i W_ij V_j of the configured variant (fluid pairs), summed into d rho_i / dt."""
+    psi_dot = float(0.0)
+    if p.ddt_kind == DDT_FOURTAKAS:
+        psi_dot = ddt_fourtakas(rhoi, rhoj, f, rij, p)
+    elif p.ddt_kind == DDT_RENORMALIZED:
+        psi_dot = ddt_renormalized(rhoi, rhoj, f, gw, gri, grad_rho[j])
+    else:
+        psi_dot = ddt_molteni(rhoi, rhoj, f)
+    return p.ddt_coef * psi_dot * vol_j
+
+
+@wp.func
+def shifting_gradient_term(gw: wp.vec2, vol_j: float) -> wp.vec2:
+    """Colour-function gradient of particle shifting: V_j grad_i W_ij."""
+    return gw * vol_j
+
+
+@wp.func
+def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
+    """-(r_ij . grad_i W_ij) V_j (subtracted): div r, below which a particle is at the free surface."""
+    return r2 * f * vol_j
+
+
+@wp.kernel
+def particle_eos(rho: wp.array(dtype=float), mass: wp.array(dtype=float), p: SphParams,
+                 press_term: wp.array(dtype=float), sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
+    """Per-particle p / rho^2, speed of sound and volume m / rho, so the passes need not redo them per pair."""
+    i = wp.tid()
+    r = rho[i]
+    press_term[i] = eos_pressure(r, p) / (r * r)
+    sound[i] = sound_speed(r, p)
+    volume[i] = mass[i] / r
+
+
+@wp.kernel
+def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+                          cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+                          rho: wp.array(dtype=float), volume: wp.array(dtype=float), kind: wp.array(dtype=wp.int32), p: SphParams,
+                          grad_rho: wp.array(dtype=wp.vec2)):
+    """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only."""
+    i = wp.tid()
+    if kind[i] != KIND_FLUID:
+        grad_rho[i] = wp.vec2(0.0, 0.0)
+        return
+    xi = pos[i]
+    rhoi = rho[i]
+    m = wp.mat22(0.0, 0.0, 0.0, 0.0)
+    g = wp.vec2(0.0, 0.0)
+    c = cell_of_key(keys[i], p)
+    base = c[0] * p.ncells
+    for dz in range(-1, 2):
+        cz = c[1] + dz
+        if cz < 0 or cz >= p.ncz:
+            continue
+        rr = row_range(base + cz * p.ncx, c[2], p, cell_start, cell_end)
+        for j in range(rr[0], rr[1]):
+            if j == i or kind[j] != KIND_FLUID:
+                continue
+            rij = rel_pos(xi, pos[j])
+            r2 = wp.dot(rij, rij)
+            f = wendland_grad_factor(r2, p)
+            if f == 0.0:
+                continue
+            rhoj = rho[j]
+            vj = volume[j]
+            gw = rij * f
+            # (r_j - r_i) (x) grad_i W V_j
+            m += wp.outer(-rij, gw) * vj
+            g += gw * ((rhoj - rhoi) * vj)
+    det = wp.determinant(m)
+    # Renormalise only where the neighbourhood is well conditioned (not at isolated particles).
+    if wp.abs(det) > 0.01:
+        grad_rho[i] = wp.inverse(m) * g
+    else:
+        grad_rho[i] = g
+
+
+@wp.kernel
+def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+               cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+               vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float), volume: wp.array(dtype=float),
+               kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), press_term: wp.array(dtype=float),
+               sound: wp.array(dtype=float), p: SphParams, with_shift_terms: int, reduce_dt: int,
+               drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
+               grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
+               red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float), red_vel: wp.array(dtype=float)):
+    """Continuity (eq. 9 with delta-SPH), momentum (eq. 2 with eq. 4 viscosity) and shifting sums.
+
+    Fluid particles see every neighbour; DBC boundary particles take only the continuity term from
+    fluid neighbours. Density diffusion acts between fluid pairs. Particles of hinged bodies also
+    take the momentum terms from fluid neighbours: m a is then the fluid's force on that particle.
+    """
+    i = wp.tid()
+    xi = pos[i]
+    vi = vel[i]
+    rhoi = rho[i]
+    ki = kind[i]
+    is_fluid = ki == KIND_FLUID
+    takes_force = is_fluid or ki == KIND_HINGED
+    ci = sound[i]
+    pri = press_term[i]
+    gri = grad_rho[i]
+
+    drho = float(0.0)
+    acc = wp.vec2(0.0, 0.0)
+    gc = wp.vec2(0.0, 0.0)
+    divr = float(0.0)
+    visc_max = float(0.0)
+
+    c = cell_of_key(keys[i], p)
+    base = c[0] * p.ncells
+    for dz in range(-1, 2):
+        cz = c[1] + dz
+        if cz < 0 or cz >= p.ncz:
+            continue
+        rr = row_range(base + cz * p.ncx, c[2], p, cell_start, cell_end)
+        for j in range(rr[0], rr[1]):
+            if j == i:
+                continue
+            kj = kind[j]
+            j_fluid = kj == KIND_FLUID
+            if not is_fluid and not j_fluid:
+                continue
+            rij = rel_pos(xi, pos[j])
+            r2 = wp.dot(rij, rij)
+            f = wendland_grad_factor(r2, p)
+            if f == 0.0:
+                continue
+            gw = rij * f
+            vij = vi - vel[j]
+            rhoj = rho[j]
+            vol_j = volume[j]
+            mj = vol_j * rhoj
+            drho += continuity_term(mj, vij, gw)
+            if not takes_force:
+                continue
+            vr = wp.dot(vij, rij)
+            dot_rr2 = vr / (r2 + p.eta2)
+            visc_max = wp.max(visc_max, wp.abs(dot_rr2))
+            acc -= momentum_term(gw, mj, pri, press_term[j], artificial_viscosity(vr, dot_rr2, ci, sound, j, rhoi, rhoj, p))
+            if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
+                drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
+            if with_shift_terms != 0 and is_fluid:
+                gc += shifting_gradient_term(gw, vol_j)
+                divr -= shifting_divergence_term(r2, f, vol_j)
+    drho_dt[i] = drho
+    if is_fluid:
+        acc += p.gravity
+    if is_fluid and reduce_dt != 0:
+        slot = c[0] * REDUCE_SLOTS + i % REDUCE_SLOTS  # each tank's own slots: its own time step
+        wp.atomic_max(red_acc, slot, wp.length(acc))
+        wp.atomic_max(red_visc, slot, visc_max)
+        wp.atomic_max(red_vel, slot, wp.length(vi))
+    accel[i] = acc
+    if with_shift_terms != 0:
+        grad_c[i] = gc
+        div_r[i] = divr

@@ -1,0 +1,194 @@
+"""Runs a configured case to its end: samples, time series, summary.json, divergence handling."""
+
+from __future__ import annotations
+
+import json
+import signal
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..cases import CASES
+from ..config import Config
+from ..errors import RunStopped, SimulationDiverged
+from . import output
+
+
+def sample_times(cfg: Config, extra: list[float]) -> list[float]:
+    dur, dt_out = cfg.run.duration_s, cfg.run.output_interval_s
+    n = int(np.floor(dur / dt_out + 1e-9))
+    times = {round(k * dt_out, 12) for k in range(1, n + 1)} | {dur} | {t for t in extra if 0 < t < dur}
+    return sorted(times)
+
+
+CHECKPOINT = "checkpoint.npz"
+
+
+def check_scene(cfg: Config) -> list[str]:
+    """Resolves and checks the scene the Simulator will build from ``cfg`` without building it, so a
+    layout that cannot be built raises its ConfigError before a run folder exists. Returns the
+    warnings the run will carry (``warnings`` in its summary)."""
+    if cfg.case == "waves":
+        from ..scene.build import resolve_wave_scene
+
+        return list(resolve_wave_scene(cfg)[1].validity_warnings)
+    if cfg.flaps.count:
+        from ..scene.tank import flap_hinges_m
+
+        flap_hinges_m(cfg)
+    return []
+
+
+def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
+    meta = {"rows": rows, "case": case.state_dict(), "next_sample": next_index, "wall_time_s": sim.wall_time_s}
+    arrays = {f"sim.{k}": v for k, v in sim.save_state().items()}
+    arrays["meta_json"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
+    output.write_npz(out_dir / CHECKPOINT, **arrays)
+
+
+class _StopSignals:
+    """While a run is going, SIGTERM and SIGINT only ask it to stop: the runner finishes the sample it is
+    on, writes a checkpoint and raises RunStopped, so a run killed by a time limit (``timeout``, a
+    batch scheduler) loses nothing. A second signal stops at once (KeyboardInterrupt)."""
+
+    SIGNALS = (signal.SIGTERM, signal.SIGINT)
+
+    def __init__(self):
+        self.received: str | None = None
+        self._previous = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():  # handlers can only be set there
+            self._previous = {s: signal.signal(s, self._handle) for s in self.SIGNALS}
+        return self
+
+    def _handle(self, signum, frame):
+        if self.received is not None:
+            raise KeyboardInterrupt
+        self.received = signal.Signals(signum).name
+
+    def __exit__(self, *exc):
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+        return False
+
+
+def read_checkpoint(out_dir: Path):
+    """(State snapshot keyed as Simulator.save_state, run metadata) of a run folder's checkpoint."""
+    with np.load(out_dir / CHECKPOINT) as f:
+        meta = json.loads(bytes(f["meta_json"]).decode())
+        snap = {k[4:]: f[k] for k in f.files if k.startswith("sim.")}
+    return snap, meta
+
+
+def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bool | None = None,
+             resume: bool = False) -> dict:
+    """Runs ``cfg`` and writes into ``out_dir``: config.yaml, timeseries.csv, particles_final.npz, summary.json.
+
+    Every ``run.checkpoint_every_s`` of wall time the whole state goes to ``checkpoint.npz``;
+    ``resume=True`` continues from it (same samples, same results as an uninterrupted run).
+    Returns the summary. A diverged run still writes its summary (``diverged: true`` and the
+    reason) and then raises :class:`SimulationDiverged`.
+    """
+    from ..core.simulator import Simulator
+    from ..scene.build import build_scene
+
+    out_dir = Path(out_dir)
+    t_setup = time.perf_counter()
+    scene = build_scene(cfg)
+    sim = Simulator(scene, device)
+    setup_s = time.perf_counter() - t_setup
+    cfg = scene.config  # as resolved by the scene builder (waves: tank length, dp, paddle motion)
+    case = CASES[cfg.case](scene)
+    times = sample_times(cfg, case.extra_sample_times())
+    if resume:
+        if not (out_dir / CHECKPOINT).is_file():
+            raise FileNotFoundError(f"{out_dir} holds no {CHECKPOINT} to resume from")
+        snap, meta = read_checkpoint(out_dir)
+        sim.load_state(snap)
+        sim.wall_time_s = meta["wall_time_s"]
+        case.load_state_dict(meta["case"])
+        rows, start = meta["rows"], meta["next_sample"]
+    else:
+        output.write_text(out_dir / "config.yaml", yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+        rows, start = [case.sample(0.0, sim)], 0
+    diverged: SimulationDiverged | None = None
+    show = cfg.run.progress if progress is None else progress
+    bar = None
+    if show:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg.run.duration_s, unit="s sim", desc=cfg.case, bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
+
+    def on_block(t):
+        if bar is not None:
+            bar.n = min(t, cfg.run.duration_s)
+            bar.refresh()
+
+    last_checkpoint = time.perf_counter()
+    vtk_every = cfg.run.vtk_interval_s
+
+    def maybe_vtk(t):
+        # A snapshot at each sample time that reaches the next multiple of the VTK interval.
+        if vtk_every > 0:
+            k = int(np.floor(t / vtk_every + 1e-9))
+            if k * vtk_every > t - cfg.run.output_interval_s + 1e-9 or t == 0.0:
+                from .vtk import write_particles_vtk
+
+                write_particles_vtk(out_dir / "vtk" / f"particles_{k:05d}.vtk", sim.particles(), t)
+
+    if not resume:
+        maybe_vtk(0.0)
+    chosen = sorted(t for t in (cfg.run.vtk_times_s or []) if 0 < t <= cfg.run.duration_s)
+    with _StopSignals() as stop:
+        try:
+            for index in range(start, len(times)):
+                t_prev = times[index - 1] if index > 0 else 0.0
+                for t_vtk in (t for t in chosen if t_prev < t <= times[index]):
+                    from .vtk import write_particles_vtk
+
+                    sim.advance_to(t_vtk, on_block=on_block)  # lands exactly on t_vtk; no time-series row
+                    write_particles_vtk(out_dir / "vtk" / f"particles_t{t_vtk:.4f}.vtk", sim.particles(), t_vtk)
+                sim.advance_to(times[index], on_block=on_block)
+                rows.append(case.sample(times[index], sim))
+                output.write_csv(out_dir / "timeseries.csv", rows)
+                maybe_vtk(times[index])
+                stopping = stop.received is not None and index + 1 < len(times)
+                due = cfg.run.checkpoint_every_s > 0 and time.perf_counter() - last_checkpoint >= cfg.run.checkpoint_every_s
+                if stopping or due:
+                    _write_checkpoint(out_dir, sim, case, rows, index + 1)
+                    last_checkpoint = time.perf_counter()
+                if stopping:
+                    raise RunStopped(out_dir, times[index], stop.received)
+        except SimulationDiverged as exc:
+            diverged = exc
+        finally:
+            if bar is not None:
+                bar.close()
+
+    m = sim.model
+    steps = sim.steps
+    summary = {
+        "case": cfg.case,
+        "particles": m.n, "fluid_particles": m.n_fluid, "boundary_particles": m.n - m.n_fluid, "tanks": m.n_tanks,
+        "steps": steps, "sim_time_s": sim.time_s, "wall_time_s": sim.wall_time_s,
+        "compile_time_s": sim.compile_time_s, "setup_time_s": setup_s,
+        "particle_steps_per_s": (m.n * steps / sim.wall_time_s) if sim.wall_time_s > 0 else None,
+        "device": sim.device_name, "diverged": diverged is not None,
+        "divergence": diverged.to_dict() if diverged else None,
+        "dp_m": m.dp, "h_m": m.h, "c0_m_s": m.c0, "integrator": cfg.sph.integrator,
+        "density_diffusion": cfg.sph.density_diffusion, "resumed": resume,
+        "warnings": list(scene.wave.validity_warnings) if scene.wave is not None else [],
+    }
+    if diverged is None:
+        summary.update(case.summary())
+        parts = sim.particles()
+        output.write_npz(out_dir / "particles_final.npz", **parts)
+    output.write_json(out_dir / "summary.json", summary)
+    (out_dir / CHECKPOINT).unlink(missing_ok=True)
+    if diverged is not None:
+        raise diverged
+    return summary

@@ -138,7 +138,7 @@ def main(argv: list[str] | None = None) -> int:
         kinds = [parse_spec(s) for s in args.policies]
     except ValueError as e:
         parser.error(f"argument --policy: {e}")
-    from solver import output
+    from solver.running import output
     from solver.errors import ConfigError
 
     import warp as wp

@@ -136,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --count: must be >= 2, got {args.count}")
     if any(not (math.isfinite(f) and f > 0) for f in args.factors):
         parser.error(f"argument --factors: must be finite and > 0, got {args.factors}")
-    from solver import output
+    from solver.running import output
     from solver.errors import ConfigError
 
     import warp as wp

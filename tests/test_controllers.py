@@ -1,5 +1,5 @@
 """agents.controllers, agents.linear_theory and owsc compare: the switched rule on prescribed motions (no
-simulator), nu_opt from solver.flaps' pieces, identical starts in one batch (CPU, tiny scene)."""
+simulator), nu_opt from the flap-theory pieces, identical starts in one batch (CPU, tiny scene)."""
 
 import json
 import math
@@ -73,8 +73,9 @@ def test_switched_damping_batch_and_single_observation():
 
 def test_linear_optimum_from_the_flap_pieces():
     from solver import load_config
-    from solver.flaps import hydrostatics, properties, radiation_coefficients
-    from solver.wave_tank import resolve_wave_scene
+    from solver.bodies.flap_theory import hydrostatics, radiation_coefficients
+    from solver.bodies.flaps import properties
+    from solver.scene.build import resolve_wave_scene
 
     from agents.linear_theory import linear_optimum
 

@@ -17,3 +17,9 @@ def hydrostatic(*extra):
 
 def dam_break(*extra):
     return load_config("configs/validation/dam_break.yaml", DAM_BREAK + list(extra))
+
+
+# The tiny single-flap scene for env tests: short control intervals, a 0.2 s warm-up, 2 warm phases.
+TINY = "configs/tiny/single_flap.yaml"
+ENV_FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2,
+                warmup_s=0.2, nu_min=0.1, nu_max=10.0, device="cpu")

@@ -11,12 +11,8 @@ import pytest
 import owsc_env
 from agents.evaluate import main as evaluate_main
 from agents.policies import ConstantDamping
-from solver.core.simulator import Simulator
+from helpers import ENV_FAST, TINY
 
-TINY = "configs/tiny/single_flap.yaml"
-FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,
-            nu_min=0.1, nu_max=10.0, device="cpu")
-needs_tanks = pytest.mark.skipif(not hasattr(Simulator, "restore_tank"), reason="needs per-tank clocks")
 
 
 @pytest.fixture(scope="module")
@@ -31,12 +27,12 @@ def quiet(make, *args, **kw):
 
 
 def test_constant_damping_drives_both_envs(cache):
-    env = quiet(gym.make, "owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **FAST)
+    env = quiet(gym.make, "owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **ENV_FAST)
     policy = ConstantDamping(2.0, env)
     obs, _ = env.reset(seed=0)
     _, _, _, _, info = env.step(policy(obs))
     assert info["damping"] == pytest.approx([2.0], rel=1e-6)
-    venv = quiet(owsc_env.OWSCVectorEnv, TINY, num_envs=1, cache_dir=cache, **FAST)
+    venv = quiet(owsc_env.OWSCVectorEnv, TINY, num_envs=1, cache_dir=cache, **ENV_FAST)
     obs, _ = venv.reset(seed=0)
     assert ConstantDamping(2.0, venv)(obs).shape == (1, 1)
     with pytest.raises(ValueError, match="range"):
@@ -117,7 +113,7 @@ def test_evaluate_config_without_flaps_exits_2(capsys, tmp_path):
 def sb3_vec(cache, num_envs, **kw):
     from agents.sb3_vec_env import OWSCSB3VecEnv
 
-    return OWSCSB3VecEnv(quiet(owsc_env.OWSCVectorEnv, TINY, num_envs=num_envs, cache_dir=cache, **{**FAST, **kw}))
+    return OWSCSB3VecEnv(quiet(owsc_env.OWSCVectorEnv, TINY, num_envs=num_envs, cache_dir=cache, **{**ENV_FAST, **kw}))
 
 
 def test_sb3_adapter_same_step_reset(cache):
@@ -150,7 +146,6 @@ def test_ppo_learns_a_few_steps(cache):
     assert model.num_timesteps >= 64
 
 
-@needs_tanks
 def test_ppo_on_a_batch_of_tanks(cache):
     pytest.importorskip("torch")
     pytest.importorskip("stable_baselines3")

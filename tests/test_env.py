@@ -12,11 +12,8 @@ from gymnasium.utils.env_checker import check_env
 import owsc_env
 from owsc_env import warm_start
 from solver.errors import ConfigError
+from helpers import ENV_FAST, TINY
 
-TINY = "configs/tiny/single_flap.yaml"
-# Short warm-up, 2 phases, 0.025 s control steps, small step blocks: every env call is a fraction of a second on the CPU.
-FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,
-            nu_min=0.1, nu_max=10.0, device="cpu")
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +24,7 @@ def cache(tmp_path_factory):
 def make(cache, **kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the clean-window warning: tested on its own below
-        return gym.make("owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **{**FAST, **kw})
+        return gym.make("owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **{**ENV_FAST, **kw})
 
 
 def test_import_registers_without_warp():
@@ -88,7 +85,7 @@ def test_reset_from_cache_equals_simulated_state(cache):
     for e in (env, from_disk):
         seed = next(s for s in range(50) if e.reset(seed=s)[1]["warm_phase"] == 1)
         e.reset(seed=seed)
-    sim = Simulator(build_scene(load_config(TINY, FAST["overrides"])), device="cpu")
+    sim = Simulator(build_scene(load_config(TINY, ENV_FAST["overrides"])), device="cpu")
     for t in env.tanks.warm.times_s:
         sim.advance_to(float(t))
     ref = sim.particles()
@@ -199,7 +196,7 @@ def test_clean_window_warning(cache):
     sc = env.tanks.scene
     assert env.clean_window_s == pytest.approx(max(0.0, 3 * sc.flaps_x_m[0] / sc.group_velocity_m_s - 0.2))
     with pytest.warns(UserWarning, match="clean window"):
-        gym.make("owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **{**FAST, "episode_s": env.clean_window_s + 0.7})
+        gym.make("owsc_env/OWSC-v0", config=TINY, cache_dir=cache, **{**ENV_FAST, "episode_s": env.clean_window_s + 0.7})
 
 
 @pytest.mark.parametrize("kw, match", [
@@ -219,12 +216,12 @@ def test_bad_arguments_name_the_argument(cache, kw, match):
 
 def test_bad_render_mode(cache):
     with pytest.raises(ValueError, match="render_mode"):
-        owsc_env.OWSCEnv(TINY, cache_dir=cache, render_mode="human", **FAST)
+        owsc_env.OWSCEnv(TINY, cache_dir=cache, render_mode="human", **ENV_FAST)
 
 
 def test_config_errors_name_the_field(cache):
     with pytest.raises(ValueError, match="config"):
-        gym.make("owsc_env/OWSC-v0", config="configs/validation/dam_break.yaml", cache_dir=cache, **FAST)
+        gym.make("owsc_env/OWSC-v0", config="configs/validation/dam_break.yaml", cache_dir=cache, **ENV_FAST)
     with pytest.raises(ConfigError, match="sph.bogus"):
         make(cache, overrides=["run.block_steps=8", "sph.bogus=1"])
 

@@ -9,12 +9,8 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import owsc_env
-from solver.core.simulator import Simulator
+from helpers import ENV_FAST, TINY
 
-TINY = "configs/tiny/single_flap.yaml"
-FAST = dict(overrides=["run.block_steps=8"], control_interval_s=0.025, episode_s=0.075, warm_phases=2, warmup_s=0.2,
-            nu_min=0.1, nu_max=10.0, device="cpu")
-needs_tanks = pytest.mark.skipif(not hasattr(Simulator, "restore_tank"), reason="needs per-tank clocks")
 
 
 @pytest.fixture(scope="module")
@@ -25,7 +21,7 @@ def cache(tmp_path_factory):
 def make(cache, num_envs, **kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the clean-window warning (tests/test_env.py)
-        return owsc_env.OWSCVectorEnv(TINY, num_envs=num_envs, cache_dir=cache, **{**FAST, **kw})
+        return owsc_env.OWSCVectorEnv(TINY, num_envs=num_envs, cache_dir=cache, **{**ENV_FAST, **kw})
 
 
 def check_vector_api(envs, steps: int, seed: int = 5):
@@ -53,7 +49,7 @@ def test_vector_api_one_tank(cache):
 def test_make_vec_uses_the_vector_entry_point(cache):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        envs = gym.make_vec("owsc_env/OWSC-v0", num_envs=1, config=TINY, cache_dir=cache, **FAST)
+        envs = gym.make_vec("owsc_env/OWSC-v0", num_envs=1, config=TINY, cache_dir=cache, **ENV_FAST)
     assert isinstance(envs.unwrapped, owsc_env.OWSCVectorEnv) and envs.num_envs == 1
 
 
@@ -84,7 +80,6 @@ def test_bad_actions_name_the_actions(cache):
         make(cache, 0)
 
 
-@needs_tanks
 def test_vector_api_four_tanks_and_own_phases(cache):
     envs = make(cache, 4, warm_phases=4)
     check_vector_api(envs, 4)
@@ -92,7 +87,6 @@ def test_vector_api_four_tanks_and_own_phases(cache):
     assert any(len(set(p)) > 1 for p in phases)  # tanks draw their phases independently
 
 
-@needs_tanks
 def test_tank_in_a_batch_equals_the_tank_alone(cache):
     """Tank 2 of four (each with its own phase and damping) follows the one-tank env bit for bit."""
     envs = make(cache, 4)
@@ -118,7 +112,6 @@ def corrupt(sim, tank: int):
     sim.restore_tank(tank, sim.tank_snapshot_from_numpy(snap))
 
 
-@needs_tanks
 def test_one_diverging_tank_leaves_the_others_bit_equal(cache):
     actions = np.array([[0.3], [-0.4], [0.8], [0.0]], np.float32)
     runs = []

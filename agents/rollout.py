@@ -26,17 +26,9 @@ class BatchEpisode:
 
 
 def reset_to_phases(venv, phases) -> np.ndarray:
-    """Restores warm-start phase ``phases[i]`` into tank i of ``venv``; their observations (tanks, size).
-
-    OWSCVectorEnv.reset draws each tank's phase at random; a comparison needs chosen starts, which the
-    engine under it (``venv.tanks``, owsc_env.tanks.TankBatch) gives."""
-    tanks = venv.unwrapped.tanks
-    n = len(tanks.warm.times_s)
-    phases = np.asarray(phases, int)
-    if phases.shape != (venv.num_envs,) or phases.min() < 0 or phases.max() >= n:
-        raise ValueError(f"phases must be {venv.num_envs} warm phases in [0, {n - 1}], got {phases.tolist()}")
-    tanks.reset_tanks(np.arange(venv.num_envs), phases)
-    return tanks.obs.copy()
+    """Restores warm-start phase ``phases[i]`` into tank i of ``venv``; their observations (tanks, size)."""
+    obs, _ = venv.reset(options={"warm_phase": np.asarray(phases, int)})
+    return obs
 
 
 def per_tank(infos: dict, key: str, n: int) -> np.ndarray:

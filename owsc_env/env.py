@@ -69,7 +69,7 @@ class OWSCEnv(gym.Env):
     the paddle's ramp, the waves' travel to the last flap at the group velocity and 2 wave periods
     (``warmup_s``, the rule that starts the power window of ``owsc run``), and then over one more
     period, saving the tank at ``warm_phases`` evenly spaced instants. ``reset`` restores one of
-    them, chosen with ``self.np_random``. The warm-up runs at the config's ``pto.damping``, which is
+    them, chosen with ``self.np_random`` (or given: ``reset(options={"warm_phase": k})``). The warm-up runs at the config's ``pto.damping``, which is
     therefore the damping in force at the start. The snapshots are cached in memory and on disk
     (``cache_dir``, one npz per scene keyed by a hash of the resolved config, the device kind, the
     number of phases and the warm-up time), so a scene is warmed up once per machine.
@@ -142,6 +142,8 @@ class OWSCEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         phase = int(self.np_random.integers(len(self.tanks.warm.times_s)))
+        if options and "warm_phase" in options:  # a chosen start instead of a drawn one
+            phase = int(self.tanks.chosen_phases(options["warm_phase"], 1)[0])
         info = self.tanks.reset_tanks([0], [phase])[0]
         return self.tanks.obs[0].copy(), info
 

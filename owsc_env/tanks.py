@@ -111,6 +111,17 @@ class TankBatch:
         return self.sim.tank_times_s() - self.start_time_s
 
     # ------------------------------------------------------------------ reset
+    def chosen_phases(self, warm_phase, n: int) -> np.ndarray:
+        """``warm_phase`` (one index, or one per tank) as n phase indices; ValueError naming it if out of range."""
+        k = len(self.warm.times_s)
+        try:
+            phases = np.broadcast_to(np.asarray(warm_phase), (n,))
+        except ValueError:
+            raise ValueError(f"options['warm_phase'] must be one index or {n}, got {warm_phase!r}") from None
+        if not np.issubdtype(phases.dtype, np.integer) or phases.min() < 0 or phases.max() >= k:
+            raise ValueError(f"options['warm_phase'] must be integers in [0, {k - 1}], got {warm_phase!r}")
+        return phases.astype(int)
+
     def reset_tanks(self, tanks, phases) -> list[dict]:
         """Restores warm-start phase ``phases[i]`` into tank ``tanks[i]``; their observations go to ``self.obs``."""
         tanks = np.asarray(tanks, int)

@@ -58,9 +58,14 @@ class OWSCVectorEnv(VectorEnv):
         return self.np_random.integers(len(self.tanks.warm.times_s), size=n)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """``options={"warm_phase": k}`` starts every tank from warm phase k, ``{"warm_phase": [k0, k1, ...]}``
+        tank i from k_i (a comparison on identical starts); without it each tank's phase is drawn."""
         super().reset(seed=seed, options=options)
+        phases = self._phases(self.num_envs)
+        if options and "warm_phase" in options:
+            phases = self.tanks.chosen_phases(options["warm_phase"], self.num_envs)
         infos: dict = {}
-        for i, info in enumerate(self.tanks.reset_tanks(np.arange(self.num_envs), self._phases(self.num_envs))):
+        for i, info in enumerate(self.tanks.reset_tanks(np.arange(self.num_envs), phases)):
             infos = self._add_info(infos, info, i)
         return self.tanks.obs.copy(), infos
 

@@ -133,3 +133,13 @@ def test_one_diverging_tank_leaves_the_others_bit_equal(cache):
     others = np.isin(parts_clean["tank"], [0, 2, 3])
     for k in ("pos", "vel", "rho"):
         np.testing.assert_array_equal(parts_clean[k][others], parts_broken[k][others])
+
+
+def test_reset_can_choose_each_tanks_warm_phase(cache):
+    env = make(cache, 2)
+    obs, info = env.reset(options={"warm_phase": [1, 0]})
+    assert info["warm_phase"].tolist() == [1, 0]
+    again, _ = env.reset(seed=3, options={"warm_phase": [1, 0]})
+    np.testing.assert_array_equal(obs, again)  # a chosen start is the same start whatever the seed
+    with pytest.raises(ValueError, match=r"options\['warm_phase'\] must be integers in \[0, 1\]"):
+        env.reset(options={"warm_phase": [0, 5]})

@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from .action import check_action
 from .render import rasterise
 from .tanks import TankBatch
 
@@ -148,10 +149,7 @@ class OWSCEnv(gym.Env):
         return self.tanks.obs[0].copy(), info
 
     def step(self, action):
-        shape = self.action_space.shape
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != shape:  # name the single env's shape, not the batch's
-            raise ValueError(f"action must have shape {shape} (one value in [-1, 1] per flap), got shape {a.shape}")
+        a = check_action(action, self.action_space.shape)  # the single env's shape, not the batch's
         obs, reward, truncated, infos = self.tanks.step(a[None, :])
         return obs[0], float(reward[0]), False, bool(truncated[0]), infos[0]
 

@@ -99,16 +99,23 @@ class TankBatch:
         self.failure_text = [""] * n
 
     # ------------------------------------------------------------------ helpers
-    def _observe(self) -> np.ndarray:
-        fs = self.sim.flap_state()
+    def _observe(self, fs: dict, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Observations of every tank from its flap state and clock, and whether its raw readings are finite
+        (checked before the observation's clip, which would turn an inf into a finite bound)."""
         eta = self.gauges.read()["volume_m"]
-        t = self.sim.tank_times_s()
-        phase = self.scene.paddle_omegas_rad_s[0] * t + self.scene.paddle_phases_rad[0]
-        return self.obs_layout.build(fs["angle_rad"], fs["omega_rad_s"], eta, self.action, phase)
+        phase = self.scene.paddle_omegas_rad_s[0] * times_s + self.scene.paddle_phases_rad[0]
+        obs = self.obs_layout.build(fs["angle_rad"], fs["omega_rad_s"], eta, self.action, phase)
+        finite = (np.all(np.isfinite(fs["angle_rad"]), axis=1) & np.all(np.isfinite(fs["omega_rad_s"]), axis=1)
+                  & np.all(np.isfinite(eta), axis=1) & np.all(np.isfinite(obs), axis=1))
+        return obs, finite
+
+    def _remember(self, fs: dict, times_s: np.ndarray, tank_steps: np.ndarray) -> None:
+        """What the next step starts from (the solver's values, read once per reset or step)."""
+        self._energy_j, self._times_s, self._tank_steps = fs["energy_j"], times_s, tank_steps
 
     def episode_time_s(self) -> np.ndarray:
         """Time of each tank since its warm start (s)."""
-        return self.sim.tank_times_s() - self.start_time_s
+        return self._times_s - self.start_time_s
 
     # ------------------------------------------------------------------ reset
     def chosen_phases(self, warm_phase, n: int) -> np.ndarray:
@@ -129,6 +136,7 @@ class TankBatch:
             self.sim.restore_tank(int(tank), self._snapshots[int(k)])
         fs = self.sim.flap_state()
         times = self.sim.tank_times_s()
+        self._remember(fs, times, self.sim.tank_steps())
         self.start_time_s[tanks] = times[tanks]
         self.steps_done[tanks] = 0
         self.failed[tanks] = False
@@ -136,7 +144,7 @@ class TankBatch:
             self.failure_text[tank] = ""
         # The warm-up ran at the config's damping (pto.damping): that is the damping in force at the start.
         self.action[tanks] = self.damping_map.to_action(fs["pto_damping"][tanks])
-        self.obs[tanks] = self._observe()[tanks]
+        self.obs[tanks] = self._observe(fs, times)[0][tanks]
         return [{"time_s": float(times[t]), "warm_phase": int(k), "damping": fs["pto_damping"][t].copy()}
                 for t, k in zip(tanks, phases)]
 
@@ -151,19 +159,20 @@ class TankBatch:
         live = ~self.failed
         self.action[live] = a[live]
         self.sim.set_pto_damping(nu)
-        e0 = self.sim.flap_state()["energy_j"]
-        steps0 = self.sim.tank_steps()
+        e0, steps0 = self._energy_j, self._tank_steps
         ends = self.start_time_s + (self.steps_done + 1) * self.control_interval_s
-        ends[~live] = self.sim.tank_times_s()[~live]  # a failed tank waits for its reset
+        ends[~live] = self._times_s[~live]  # a failed tank waits for its reset
         failed = self.sim.advance_to(ends, raise_on_divergence=False)
         errors = self.sim.failures() if failed else {}
         failures = {w: errors[w] for w in failed if live[w]}  # a tank that failed earlier is frozen: not news
-        fs = self.sim.flap_state()
-        obs = self._observe()
+        fs, times, tank_steps = self.sim.flap_state(), self.sim.tank_times_s(), self.sim.tank_steps()
+        obs, finite = self._observe(fs, times)
         energy = fs["energy_j"] - e0
+        steps = tank_steps - steps0
+        self._remember(fs, times, tank_steps)
         for tank, err in failures.items():
             self.failure_text[tank] = str(err)
-        finite = np.all(np.isfinite(obs), axis=1) & np.all(np.isfinite(energy), axis=1)
+        finite &= np.all(np.isfinite(energy), axis=1)
         for tank in np.nonzero(live & ~finite)[0]:
             if tank not in failures:
                 self.failure_text[tank] = "non-finite observation or energy without a solver failure"
@@ -178,8 +187,6 @@ class TankBatch:
         reward = energy.sum(axis=1) / (self.flux_w_m * self.control_interval_s)
         self.steps_done[live] += 1
         truncated = (self.steps_done >= self.max_steps) | self.failed
-        steps = self.sim.tank_steps() - steps0
-        times = self.sim.tank_times_s()
         infos = [{"power_w": energy[t] / self.control_interval_s, "energy_j": energy[t].copy(),
                   "incident_flux_w_m": self.flux_w_m, "time_s": float(times[t]),
                   "episode_time_s": float(times[t] - self.start_time_s[t]), "damping": nu[t].copy(),

@@ -12,7 +12,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -66,19 +65,13 @@ class WarmStart:
 
 
 def _write(path: Path, warm: WarmStart) -> None:
+    """One npz, written whole or not at all (solver.running.output writes to a temporary name and renames)."""
+    from solver.running import output
+
     arrays = {"times_s": warm.times_s}
     for k, snap in enumerate(warm.snapshots):
         arrays.update({f"{k}/{name}": value for name, value in snap.items()})
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # Temporary file + rename: a reader never sees half a file, two writers leave one whole file.
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    output.write_npz(path, **arrays)
 
 
 def _read(path: Path, key: str) -> WarmStart:

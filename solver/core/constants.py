@@ -48,4 +48,9 @@ def sound_speed_m_s(coef_sound: float, gravity_m_s2: float, depth_m: float) -> f
 
 def kernel_support(dp_m: float, coef_h: float) -> float:
     """2h (m): the Wendland kernel's support and the cell size."""
-    return 2.0 * coef_h * H_PER_COEF_DP * dp_m
+    return 2.0 * smoothing_length(dp_m, coef_h)
+
+
+def eos_stiffness_pa(c0_m_s: float, rho0_kg_m3: float) -> float:
+    """B = c0^2 rho0 / gamma of the Cole EOS (Pa)."""
+    return c0_m_s * c0_m_s * rho0_kg_m3 / EOS_GAMMA

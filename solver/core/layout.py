@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import Config
-from .constants import EOS_GAMMA, sound_speed_m_s
+from .constants import EOS_GAMMA, eos_stiffness_pa, sound_speed_m_s
 
 
 @dataclass
@@ -58,6 +58,6 @@ def hydrostatic_density(depth_below_surface_m: np.ndarray, cfg: Config) -> np.nd
     """Density that gives p = rho0 g (depth) through the Cole EOS (EOS_GAMMA)."""
     rho0 = cfg.sph.rho0_kg_m3
     c0 = sound_speed_m_s(cfg.sph.coef_sound, cfg.sph.gravity_m_s2, cfg.tank.water_depth_m)
-    b = c0 * c0 * rho0 / EOS_GAMMA
+    b = eos_stiffness_pa(c0, rho0)
     p = rho0 * cfg.sph.gravity_m_s2 * np.maximum(depth_below_surface_m, 0.0)
     return rho0 * (1.0 + p / b) ** (1.0 / EOS_GAMMA)

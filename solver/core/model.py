@@ -16,7 +16,8 @@ import warp as wp
 from ..config import Config
 from ..errors import ConfigError
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
-from .constants import EOS_GAMMA, KIND_FLUID, KIND_HINGED, MOTION_HINGED, smoothing_length, sound_speed_m_s
+from .constants import (KIND_FLUID, KIND_HINGED, MOTION_HINGED, eos_stiffness_pa, kernel_support, smoothing_length,
+                        sound_speed_m_s)
 from .layout import TankLayout
 
 DDT_KINDS = {"none": DDT_NONE, "renormalized": DDT_RENORMALIZED, "fourtakas": DDT_FOURTAKAS, "molteni": DDT_MOLTENI}
@@ -34,7 +35,6 @@ class Model:
     dp: float
     h: float
     c0: float
-    dt_ref: float  # acoustic time step CFL h / c0 (s)
     layout: TankLayout  # one tank's layout (host copy; every tank of the batch is a copy of it)
     # per particle, original order
     world: wp.array
@@ -150,7 +150,7 @@ def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     p.inv_h = 1.0 / h
     p.support2 = 4.0 * h * h
     p.rho0 = s.rho0_kg_m3
-    p.eos_b = c0 * c0 * s.rho0_kg_m3 / EOS_GAMMA
+    p.eos_b = eos_stiffness_pa(c0, s.rho0_kg_m3)
     p.c0 = c0
     p.kernel_norm = 7.0 / (4.0 * math.pi * h * h)
     p.grad_factor = -5.0 * p.kernel_norm / (h * h)
@@ -168,7 +168,7 @@ def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     p.rho_min = s.rho0_kg_m3 * (1.0 - band)
     p.rho_max = s.rho0_kg_m3 * (1.0 + band)
     p.dt_min = cfg.checks.min_dt_fraction * s.cfl * h / c0
-    p.inv_cell = 1.0 / (2.0 * h)
+    p.inv_cell = 1.0 / kernel_support(dp, s.coef_h)
     p.ncx = ncx
     p.ncz = ncz
     p.ncells = ncx * ncz
@@ -185,7 +185,7 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
     n_tanks = cfg.run.tanks
     npt = len(lay.pos)
     h = smoothing_length(cfg.sph.dp, cfg.sph.coef_h)
-    cell = 2.0 * h
+    cell = kernel_support(cfg.sph.dp, cfg.sph.coef_h)
     ncx = int(math.ceil((lay.grid_hi[0] - lay.grid_lo[0]) / cell))
     ncz = int(math.ceil((lay.grid_hi[1] - lay.grid_lo[1]) / cell))
     if n_tanks * npt >= 2**31 - 1:
@@ -252,7 +252,7 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
     model = Model(
         config=cfg, device=dev, params=params, n_tanks=n_tanks, n_per_tank=npt,
         n_fluid_per_tank=int(np.sum(lay.kind == KIND_FLUID)), dp=cfg.sph.dp, h=h, c0=params.c0,
-        dt_ref=cfg.sph.cfl * h / params.c0, layout=lay,
+        layout=lay,
         world=wp.array(world, wp.int32, device=dev), body_of=wp.array(body_of, wp.int32, device=dev),
         ref_pos=wp.array(pos, wp.vec2d, device=dev),  # body frame of body particles (angle 0)
         grid_origin=wp.array(origin, wp.vec2d, device=dev), bounds=wp.array(bounds, wp.vec4d, device=dev),

@@ -188,6 +188,11 @@ class Simulator:
                                  f"clock, {clock[w]:.9g} s; time only runs forward")
         return t_end
 
+    def _set_end_times(self, t_end_s: np.ndarray) -> None:
+        """Writes each tank's end time (s, (tanks,)) into its clock row on the device."""
+        self._t_end.assign(t_end_s)
+        wp.launch(tanks.set_end_times, self.model.n_tanks, inputs=[self.state.clock, self._t_end], device=self.model.device)
+
     def advance_to(self, t_end_s, on_block=None, raise_on_divergence: bool = True) -> list[int]:
         """Steps every tank until its own clock reads exactly its end time ``t_end_s`` (s).
 
@@ -198,8 +203,7 @@ class Simulator:
         ``on_block(t)`` is called after each block with the earliest clock of the healthy tanks.
         """
         t_end = self._end_times(t_end_s)
-        self._t_end.assign(t_end)
-        wp.launch(tanks.set_end_times, self.model.n_tanks, inputs=[self.state.clock, self._t_end], device=self.model.device)
+        self._set_end_times(t_end)
         t0 = time.perf_counter()
         try:
             while True:
@@ -217,8 +221,7 @@ class Simulator:
 
     def advance_steps(self, n_steps: int) -> None:
         """Takes at least ``n_steps`` time steps (whole blocks) with no end time in sight (benchmarks)."""
-        self._t_end.fill_(1.0e30)
-        wp.launch(tanks.set_end_times, self.model.n_tanks, inputs=[self.state.clock, self._t_end], device=self.model.device)
+        self._set_end_times(np.full(self.model.n_tanks, 1.0e30))
         target = self.batch_steps + n_steps
         t0 = time.perf_counter()
         try:

@@ -202,21 +202,24 @@ def advance_clock(model: Model, state: State):
 
 
 # ---------------------------------------------------------------- the steps
+def rates(model: Model, state: State, ws: Workspace, src: ParticleArrays, dst: ParticleArrays,
+          with_shift_terms: bool, reduce_dt: bool):
+    """Phases 1-4 of a stage: sort src into dst, then the EOS, the density gradient and the forces on dst."""
+    sort_particles(model, src, dst, ws, state)
+    equation_of_state(model, dst, ws)
+    density_gradient(model, dst, ws)
+    forces(model, dst, ws, with_shift_terms=with_shift_terms, reduce_dt=reduce_dt)
+
+
 def step_symplectic(model: Model, state: State, control: Control, ws: Workspace):
     a, b = state.particles, ws.alt
     # Predictor: forces at t^n, time step from them, half step to t^n+1/2.
-    sort_particles(model, a, b, ws, state)
-    equation_of_state(model, b, ws)
-    density_gradient(model, b, ws)
-    forces(model, b, ws, with_shift_terms=False, reduce_dt=True)
+    rates(model, state, ws, a, b, with_shift_terms=False, reduce_dt=True)
     time_step(model, state, ws, b)
     bodies(model, state, control, ws, b, 0.5, kb.STAGE_PREDICT)
     predictor(model, state, ws, b)
     # Corrector: forces at t^n+1/2 (with shifting sums), full step to t^n+1 from t^n.
-    sort_particles(model, b, a, ws, state)
-    equation_of_state(model, a, ws)
-    density_gradient(model, a, ws)
-    forces(model, a, ws, with_shift_terms=True, reduce_dt=False)
+    rates(model, state, ws, b, a, with_shift_terms=True, reduce_dt=False)
     bodies(model, state, control, ws, a, 1.0, kb.STAGE_CORRECT)
     corrector(model, state, ws, a)
     advance_clock(model, state)
@@ -225,10 +228,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
 def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
     a, b = state.particles, ws.alt
     # Forces at t^n, time step, leapfrog (or Euler) update in the sorted buffer, copied back.
-    sort_particles(model, a, b, ws, state)
-    equation_of_state(model, b, ws)
-    density_gradient(model, b, ws)
-    forces(model, b, ws, with_shift_terms=True, reduce_dt=True)
+    rates(model, state, ws, a, b, with_shift_terms=True, reduce_dt=True)
     time_step(model, state, ws, b)
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_EULER)
     verlet(model, state, ws, b)

@@ -9,7 +9,7 @@ import warp as wp
 from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED
 from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, REDUCE_SLOTS, SphParams,
                      eos_pressure, rel_pos, sound_speed, wendland_grad_factor)
-from .neighbours import cell_of_key, row_range
+from .neighbours import cell_of_key, neighbour_row
 
 # The neighbour passes are arithmetic-bound; approximate division and sqrt are accurate enough
 # (a few ulp) for SPH sums and markedly cheaper on the GPU.
@@ -117,12 +117,8 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
     m = wp.mat22(0.0, 0.0, 0.0, 0.0)
     g = wp.vec2(0.0, 0.0)
     c = cell_of_key(keys[i], p)
-    base = c[0] * p.ncells
     for dz in range(-1, 2):
-        cz = c[1] + dz
-        if cz < 0 or cz >= p.ncz:
-            continue
-        rr = row_range(base + cz * p.ncx, c[2], p, cell_start, cell_end)
+        rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
             if j == i or kind[j] != KIND_FLUID:
                 continue
@@ -178,12 +174,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     visc_max = float(0.0)
 
     c = cell_of_key(keys[i], p)
-    base = c[0] * p.ncells
     for dz in range(-1, 2):
-        cz = c[1] + dz
-        if cz < 0 or cz >= p.ncz:
-            continue
-        rr = row_range(base + cz * p.ncx, c[2], p, cell_start, cell_end)
+        rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
             if j == i:
                 continue

@@ -71,6 +71,17 @@ def row_range(key_row: int, cx: int, p: SphParams, cell_start: wp.array(dtype=wp
 
 
 @wp.func
+def neighbour_row(c: wp.vec3i, dz: int, p: SphParams, cell_start: wp.array(dtype=wp.int32),
+                  cell_end: wp.array(dtype=wp.int32)) -> wp.vec2i:
+    """Slot range [start, end) of the 3 cells of row c[1] + dz around cell c = (tank, row, column);
+    empty where that row is outside the tank's grid."""
+    cz = c[1] + dz
+    if cz < 0 or cz >= p.ncz:
+        return wp.vec2i(0, 0)
+    return row_range(c[0] * p.ncells + cz * p.ncx, c[2], p, cell_start, cell_end)
+
+
+@wp.func
 def cell_of_key(key: int, p: SphParams) -> wp.vec3i:
     """(tank, row, column) of a cell key."""
     w = key / p.ncells

@@ -143,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import warp as wp
 
-    from .linear_theory import linear_optimum
+    from .linear_theory import control_headroom, headroom_line, linear_optimum
     from .policies import SB3Policy
 
     wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
@@ -162,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
     lin = linear_optimum(venv.sim.config, venv.tanks.scene)
+    headroom = control_headroom(venv.sim.config, venv.tanks.scene)
     try:
         groups = [candidates_for(k, v, venv, args, lin, models) for k, v in kinds]
         out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/compare")
@@ -205,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
                                 f"rate_{f}_rad_s": float(ep.rate_rad_s[k, tank, f]), f"energy_{f}_j": float(ep.energy_j[k, tank, f])})
                 ts_rows.append(row)
     gains = gains_pct(power)
-    summary = {"policies": policies, "gains_pct": gains, "searches": searches, "linear_optimum": lin,
+    summary = {"policies": policies, "gains_pct": gains, "searches": searches, "linear_optimum": lin, "control_headroom": headroom,
                "phases": phases, "power_window_s": scores.window_s, "periods_in_window": (w1 - w0) / venv.tanks.scene.period_s,
                "incident_energy_flux_w_m": flux, "tanks": venv.num_envs, "wall_time_s": wall, "warnings": notes,
                "env": spec, "device": venv.sim.device_name, "config": venv.sim.config.to_dict()}
@@ -221,6 +222,7 @@ def main(argv: list[str] | None = None) -> int:
     for pol in policies:
         g = " ".join(f"{gains[pol['spec']][b]:+.1f}% vs {b}" for b in gains[pol["spec"]])
         print(f"{pol['label']:>40}  P {pol.get('mean_power_w', math.nan):.5g} W/m  CF {pol.get('capture_factor', math.nan):.4f}  {g}")
+    print(headroom_line(headroom))
     print(f"wrote {out}")
     return 1 if scores.diverged.any() else 0
 

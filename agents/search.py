@@ -141,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
 
     import warp as wp
 
-    from .linear_theory import linear_optimum
+    from .linear_theory import control_headroom, headroom_line, linear_optimum
 
     wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     try:
@@ -157,6 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
     lin = linear_optimum(venv.sim.config, venv.tanks.scene)
+    headroom = control_headroom(venv.sim.config, venv.tanks.scene)
     dm = venv.damping_map
     if args.controller == "constant":
         candidates = constant_grid(dm.nu_min, dm.nu_max, args.count)
@@ -178,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     flux = venv.tanks.flux_w_m
     rows = score_table(candidates, scores, flux)
     top = best(rows)
-    summary = {"controller": args.controller, "best": top, "candidates": rows, "linear_optimum": lin,
+    summary = {"controller": args.controller, "best": top, "candidates": rows, "linear_optimum": lin, "control_headroom": headroom,
                "phases": phases, "power_window_s": scores.window_s, "incident_energy_flux_w_m": flux,
                "tanks": venv.num_envs, "wall_time_s": wall, "warnings": notes, "env": spec,
                "device": venv.sim.device_name, "config": venv.sim.config.to_dict()}
@@ -194,6 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     if top is not None:
         print(f"best: {top['label']} (P {top['mean_power_w']:.5g} W/m, CF {top['capture_factor']:.4f})"
               + (f"; linear-theory optimum {lin['optimal_damping_n_m_s']:.4g}" if lin else ""))
+    print(headroom_line(headroom))
     print(f"{len(candidates)} candidates x {len(phases)} phases in one batch of {venv.num_envs} tanks, {wall:.1f} s; wrote {out}")
     return 1 if scores.diverged.any() else 0
 

@@ -112,3 +112,46 @@ def test_compare_identical_starts_in_one_batch(tmp_path):
     assert p["switched:0.3:3"] != p["constant:1"]
     assert s["gains_pct"]["switched:1:1"]["constant:1"] == 0.0 and s["tanks"] == 3
     assert (tmp_path / "cmp" / "energy.png").is_file() and (tmp_path / "cmp" / "controllers.png").is_file()
+
+
+def test_control_headroom_against_the_conjugate_control_bound():
+    """Complex-conjugate control (nu = B, reactance cancelled) absorbs X^2 / (8 B), which energy
+    conservation puts at half the incident flux: B (from the pressure on the flap) and X (Haskind,
+    from the radiated wave) come from different integrals, so this checks one against the other.
+    The best constant damping's CF then lies below 0.5, and the headroom is their ratio."""
+    from solver import load_config
+    from solver.bodies.flap_theory import linear_response
+    from solver.scene.build import resolve_wave_scene
+
+    from agents.linear_theory import _component_pieces, control_headroom
+
+    cfg, scene = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["flaps.count=1"]))
+    c = _component_pieces(cfg, scene.height_m, scene.period_s)
+    assert c["excitation"] ** 2 / (8 * c["b"]) / c["flux"] == pytest.approx(0.5, rel=1e-6)
+    h = control_headroom(cfg, scene)
+    direct = linear_response(cfg.flaps, cfg.tank.water_depth_m, scene.height_m, scene.period_s,
+                             h["best_constant_damping_n_m_s"])
+    assert h["capture_factor_best_constant"] == pytest.approx(direct["capture_factor"], rel=1e-12)
+    assert h["capture_factor_best_constant"] <= 0.5
+    # the grid's best is the analytic optimum to the grid's step (a flat top: the power to 1e-5)
+    assert h["best_constant_damping_n_m_s"] == pytest.approx(direct["optimal_damping_n_m_s"], rel=5e-3)
+    assert h["max_gain_any_controller_pct"] == pytest.approx(100 * (0.5 / h["capture_factor_best_constant"] - 1))
+    # regular waves: the ideal passive damping is the constant optimum
+    assert h["max_gain_ideal_passive_pct"] == pytest.approx(0.0, abs=1e-3)
+
+
+def test_control_headroom_of_a_sea_orders_its_bounds():
+    """In a JONSWAP sea a damping tuned per frequency beats every constant, and stays below 0.5."""
+    from solver import load_config
+    from solver.scene.build import resolve_wave_scene
+
+    from agents.linear_theory import control_headroom
+
+    cfg, scene = resolve_wave_scene(load_config("configs/paper/wc4.yaml", [
+        "flaps.count=1", "waves.kind=jonswap", "waves.order=1", "waves.components=16", "waves.seed=1"]))
+    h = control_headroom(cfg, scene)
+    assert h["components"] == 16
+    assert h["capture_factor_best_constant"] <= h["capture_factor_ideal_passive"] + 1e-12
+    assert h["capture_factor_ideal_passive"] < 0.5
+    sub, sub_scene = resolve_wave_scene(load_config("configs/paper/wc5.yaml", ["flaps.count=1"]))
+    assert control_headroom(sub, sub_scene) is None  # submerged: no radiation model

@@ -20,14 +20,15 @@ def integrate(torque_of_t, inertia, nu, dt, t_end, mass=0.0, cg=(0.0, 0.0), limi
         motion_kind=wp.array([3], wp.int32, device=dev), inertia=wp.array([inertia], float, device=dev),
         mass=wp.array([mass], float, device=dev), cg=wp.array([cg], wp.vec2, device=dev),
         limit=wp.array([limit], float, device=dev), pto=wp.array([nu], float, device=dev))
-    torque = wp.zeros(1, float, device=dev)
+    torque = wp.zeros(1, float, device=dev)  # one body of one particle: its torque term is the torque
+    body_particles = wp.array([wp.vec2i(0, 1)], wp.vec2i, device=dev)
     angle, omega = wp.zeros(1, wp.float64, device=dev), wp.zeros(1, float, device=dev)
     angle0, omega0 = wp.zeros(1, wp.float64, device=dev), wp.zeros(1, float, device=dev)
     fluid_torque, energy = wp.zeros(1, float, device=dev), wp.zeros(1, wp.float64, device=dev)
 
     def launch(stage):
         wp.launch(kb.hinge_update, 1, inputs=[p, clock, 1, stage, arrays["motion_kind"], arrays["inertia"], arrays["mass"],
-                                               arrays["cg"], arrays["limit"], arrays["pto"], torque, angle, omega,
+                                               arrays["cg"], arrays["limit"], arrays["pto"], body_particles, torque, angle, omega,
                                                angle0, omega0, fluid_torque, energy], device=dev)
 
     ts, th, om = [0.0], [0.0], [0.0]

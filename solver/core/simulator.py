@@ -109,7 +109,7 @@ class Simulator:
     def _sort_in_place(self):
         """Sorts State by cell (through the workspace buffer) so cell ranges match the State arrays."""
         a, b = self.state.particles, self.ws.alt
-        sort_particles(self.model, a, b, self.ws, self.state)
+        sort_particles(self.model, a, b, self.ws, self.state, with_previous=True)
         a.assign_from(b)
 
     # ------------------------------------------------------------------ setup

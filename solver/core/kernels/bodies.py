@@ -21,7 +21,7 @@ def hinge_torque_terms(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.in
                        terms: wp.array(dtype=float)):
     """terms[particle id] = (r x m a) about the hinge, in the angle's sense (r_z F_x - r_x F_z), N m per m.
 
-    Written by particle id, not summed here: :func:`sum_body_torque` adds them in a fixed order, so
+    Written by particle id, not summed here: :func:`body_fluid_torque` adds them in a fixed order, so
     the torque (and every later step) is the same bit for bit from run to run, on a GPU too.
     Particles below the hinge in the body frame are the hinge seal (solver.bodies.flaps): a disc round the
     hinge inside the base, on which pressure acts through the hinge. The kernel's forces on them are
@@ -41,16 +41,14 @@ def hinge_torque_terms(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.in
     terms[q] = rz * f[0] - rx * f[1]
 
 
-@wp.kernel
-def sum_body_torque(body_particles: wp.array(dtype=wp.vec2i), terms: wp.array(dtype=float),
-                    torque: wp.array(dtype=float)):
-    """torque[b] = sum of the terms of body b's particles in id order (float64 accumulation)."""
-    b = wp.tid()
+@wp.func
+def body_fluid_torque(b: int, body_particles: wp.array(dtype=wp.vec2i), terms: wp.array(dtype=float)) -> float:
+    """The fluid torque on body b: its particles' terms summed in id order (float64 accumulation)."""
     r = body_particles[b]
     s = wp.float64(0.0)
     for q in range(r[0], r[1]):
         s += wp.float64(terms[q])
-    torque[b] = float(s)
+    return float(s)
 
 
 @wp.func
@@ -68,11 +66,12 @@ def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), bodies
                  motion_kind: wp.array(dtype=wp.int32),
                  inertia: wp.array(dtype=float), body_mass: wp.array(dtype=float), cg: wp.array(dtype=wp.vec2),
                  angle_limit: wp.array(dtype=float), pto_damping: wp.array(dtype=float),
-                 torque: wp.array(dtype=float), body_angle: wp.array(dtype=wp.float64),
+                 body_particles: wp.array(dtype=wp.vec2i), terms: wp.array(dtype=float), body_angle: wp.array(dtype=wp.float64),
                  body_omega: wp.array(dtype=float), angle0: wp.array(dtype=wp.float64),
                  omega0: wp.array(dtype=float), fluid_torque: wp.array(dtype=float),
                  energy: wp.array(dtype=wp.float64)):
-    """Symplectic predictor (stage 0: to t + dt/2), corrector (stage 1: to t + dt), or one Euler step (2).
+    """Symplectic predictor (stage 0: to t + dt/2), corrector (stage 1: to t + dt), or one Euler step (2),
+    under the fluid torque summed from ``terms`` (:func:`hinge_torque_terms`) and gravity.
 
     A tank with dt = 0 (arrived at its end time, or failed) is left as it is: its fluid torque stays
     the one of its last real step.
@@ -90,7 +89,8 @@ def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), bodies
         omega0[b] = body_omega[b]
     th0 = angle0[b]
     om0 = omega0[b]
-    tau = torque[b] + gravity_torque(float(body_angle[b]), body_mass[b], cg[b], p)
+    tau_fluid = body_fluid_torque(b, body_particles, terms)
+    tau = tau_fluid + gravity_torque(float(body_angle[b]), body_mass[b], cg[b], p)
     h = dt
     if stage == STAGE_PREDICT:
         h = 0.5 * dt
@@ -111,7 +111,7 @@ def hinge_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), bodies
     body_angle[b] = th
     body_omega[b] = om
     if stage != STAGE_PREDICT:
-        fluid_torque[b] = torque[b]
+        fluid_torque[b] = tau_fluid
         mean_rate = om
         if stage == STAGE_CORRECT:
             mean_rate = 0.5 * (om0 + om)

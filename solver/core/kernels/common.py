@@ -51,7 +51,8 @@ class SphParams:
     rho_min: float  # fluid density band for the divergence check (kg/m^3)
     rho_max: float
     dt_min: float  # a step below this has collapsed (s)
-    inv_cell: float  # 1 / cell size (1/m); cell size = 2h
+    inv_cell: float  # 1 / cell size (1/m); cell size = 2h / cell_reach
+    cell_reach: int  # cells searched on each side of a particle's own (run.cells_per_support)
     ncx: int  # cells per row of one tank's grid
     ncz: int  # rows of one tank's grid
     ncells: int  # ncx * ncz, cells per tank
@@ -97,6 +98,15 @@ def sound_speed(rho: float, p: SphParams) -> float:
     """c = c0 (rho/rho0)^((gamma-1)/2) for gamma = EOS_GAMMA = 7 (m/s)."""
     x = rho / p.rho0
     return p.c0 * x * x * x
+
+
+@wp.func
+def eos_values(i: int, rho: float, mass: float, p: SphParams, press_term: wp.array(dtype=float),
+               sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
+    """Slot i's p / rho^2, speed of sound and volume m / rho, so the neighbour passes need not redo them per pair."""
+    press_term[i] = eos_pressure(rho, p) / (rho * rho)
+    sound[i] = sound_speed(rho, p)
+    volume[i] = mass / rho
 
 
 @wp.func

@@ -26,11 +26,11 @@ def gauge_colour(gauge_x: wp.array(dtype=wp.float64), z_samples: wp.array(dtype=
     cz = int((xp[1] - o[1]) * wp.float64(p.inv_cell))
     c = float(0.0)
     base = tank * p.ncells
-    for dz in range(-1, 2):
+    for dz in range(-p.cell_reach, p.cell_reach + 1):
         zz = cz + dz
         if zz < 0 or zz >= p.ncz:
             continue
-        for dx in range(-1, 2):
+        for dx in range(-p.cell_reach, p.cell_reach + 1):
             xx = cx + dx
             if xx < 0 or xx >= p.ncx:
                 continue

@@ -12,7 +12,7 @@ import warp as wp
 from ..constants import (CLOCK_DT, CLOCK_T, CLOCK_T_END, FAIL_COUNT, KIND_FLUID, KIND_HINGED, KIND_MOVING,
                          MOTION_FLAP, MOTION_PISTON)
 from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, REDUCE_SLOTS, SphParams, damping_factor,
-                     report_failure, settling_factor)
+                     eos_values, report_failure, settling_factor)
 
 
 @wp.kernel
@@ -204,10 +204,12 @@ def shifting_displacement(dx: wp.vec2, i: int, v: wp.vec2, dt: float, grad_c: wp
 @wp.kernel
 def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), kind: wp.array(dtype=wp.int32),
                          pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32), bodies: BodyPoses,
-                         drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
+                         drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2), mass: wp.array(dtype=float),
                          pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
-                         pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float)):
-    """Half step: keeps the start-of-step values in *0 arrays and moves to t + dt/2."""
+                         pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
+                         press_term: wp.array(dtype=float), sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
+    """Half step: keeps the start-of-step values in *0 arrays, moves to t + dt/2 and writes the
+    mid-step EOS values the corrector's force pass reads."""
     i = wp.tid()
     dt = float(clock[world[pid[i]], CLOCK_DT])
     if dt == 0.0:
@@ -220,14 +222,17 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
     vel0[i] = v
     rho0[i] = r
     k = kind[i]
+    r_half = float(0.0)
     if k == KIND_FLUID:
-        rho[i] = r + half * drho_dt[i]
+        r_half = r + half * drho_dt[i]
         vel[i] = v + half * accel[i]
         pos[i] = wp.vec2d(x[0] + wp.float64(half * v[0]), x[1] + wp.float64(half * v[1]))
     else:
-        rho[i] = wp.max(r + half * drho_dt[i], p.rho0)
+        r_half = wp.max(r + half * drho_dt[i], p.rho0)
         if k == KIND_MOVING or k == KIND_HINGED:
             move_boundary(i, pid, bodies, pos, vel)
+    rho[i] = r_half
+    eos_values(i, r_half, mass[i], p, press_term, sound, volume)
 
 
 @wp.kernel
@@ -239,14 +244,29 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
                          grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                          pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                          pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
+                         mass: wp.array(dtype=float),
+                         o_pos: wp.array(dtype=wp.vec2d), o_vel: wp.array(dtype=wp.vec2), o_rho: wp.array(dtype=float),
+                         o_pid: wp.array(dtype=wp.int32), o_kind: wp.array(dtype=wp.int32), o_mass: wp.array(dtype=float),
                          fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2)):
-    """Full step from the start-of-step values with the mid-step rates; shifting; health checks."""
+    """Full step from the start-of-step values with the mid-step rates; shifting; health checks.
+
+    Reads the predictor's buffer and writes the step's result, slot for slot, into the State's
+    buffer (o_*), which so takes the order of this step's sort: no second sort, no copy back.
+    A tank with dt = 0 is copied unchanged.
+    """
     i = wp.tid()
-    w = world[pid[i]]
+    q = pid[i]
+    w = world[q]
+    k = kind[i]
+    o_pid[i] = q
+    o_kind[i] = k
+    o_mass[i] = mass[i]
     dt = float(clock[w, CLOCK_DT])
     if dt == 0.0:
+        o_pos[i] = pos[i]
+        o_vel[i] = vel[i]
+        o_rho[i] = rho[i]
         return
-    k = kind[i]
     rho_half = rho[i]
     eps = -drho_dt[i] / rho_half * dt
     r = rho0[i] * (2.0 - eps) / (2.0 + eps)
@@ -258,14 +278,17 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
         dx = (v + v0) * (0.5 * dt)
         dx = shifting_displacement(dx, i, v, dt, grad_c, div_r, p)
         x = wp.vec2d(x0[0] + wp.float64(dx[0]), x0[1] + wp.float64(dx[1]))
-        pos[i] = x
-        vel[i] = v
-        rho[i] = r
+        o_pos[i] = x
+        o_vel[i] = v
+        o_rho[i] = r
         check_fluid(i, x, v, r, p, bounds[w], w, fail_info, fail_vals, pid, clock)
     else:
-        rho[i] = wp.max(r, p.rho0)
+        o_rho[i] = wp.max(r, p.rho0)
         if k == KIND_MOVING or k == KIND_HINGED:
-            move_boundary(i, pid, bodies, pos, vel)
+            move_boundary(i, pid, bodies, o_pos, o_vel)
+        else:
+            o_pos[i] = pos[i]
+            o_vel[i] = vel[i]
 
 
 @wp.kernel

@@ -8,7 +8,7 @@ import warp as wp
 
 from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED
 from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, REDUCE_SLOTS, SphParams,
-                     eos_pressure, rel_pos, sound_speed, wendland_grad_factor)
+                     rel_pos, wendland_grad_factor)
 from .neighbours import cell_of_key, neighbour_row
 
 # The neighbour passes are arithmetic-bound; approximate division and sqrt are accurate enough
@@ -92,17 +92,6 @@ def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
 
 
 @wp.kernel
-def particle_eos(rho: wp.array(dtype=float), mass: wp.array(dtype=float), p: SphParams,
-                 press_term: wp.array(dtype=float), sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
-    """Per-particle p / rho^2, speed of sound and volume m / rho, so the passes need not redo them per pair."""
-    i = wp.tid()
-    r = rho[i]
-    press_term[i] = eos_pressure(r, p) / (r * r)
-    sound[i] = sound_speed(r, p)
-    volume[i] = mass[i] / r
-
-
-@wp.kernel
 def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
                           cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                           rho: wp.array(dtype=float), volume: wp.array(dtype=float), kind: wp.array(dtype=wp.int32), p: SphParams,
@@ -117,7 +106,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
     m = wp.mat22(0.0, 0.0, 0.0, 0.0)
     g = wp.vec2(0.0, 0.0)
     c = cell_of_key(keys[i], p)
-    for dz in range(-1, 2):
+    for dz in range(-p.cell_reach, p.cell_reach + 1):
         rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
             if j == i or kind[j] != KIND_FLUID:
@@ -174,7 +163,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     visc_max = float(0.0)
 
     c = cell_of_key(keys[i], p)
-    for dz in range(-1, 2):
+    for dz in range(-p.cell_reach, p.cell_reach + 1):
         rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
             if j == i:

@@ -1,14 +1,14 @@
 """Cell-list neighbour search: particles are sorted by cell so that each cell row is contiguous.
 
-Cell size is 2h (the kernel support), so the neighbours of a particle lie in the 3 x 3 cells
-around its own; with particles sorted by cell key (tank, row, column), each of the 3 rows is one
-contiguous index range. Each tank has its own grid (same shape, own origin), keyed after the
+Cell size is 2h / R (the kernel support over R = run.cells_per_support), so the neighbours of a
+particle lie in the (2R + 1)^2 cells around its own; with particles sorted by cell key (tank, row,
+column), each of the 2R + 1 rows is one contiguous index range. Each tank has its own grid (same shape, own origin), keyed after the
 previous tank's cells, so tanks never see each other.
 """
 
 import warp as wp
 
-from .common import FAIL_DOMAIN, SphParams, report_failure
+from .common import FAIL_DOMAIN, SphParams, eos_values, report_failure
 
 
 @wp.kernel
@@ -55,9 +55,9 @@ def find_cell_ranges(keys: wp.array(dtype=wp.int32), n: int, cell_start: wp.arra
 @wp.func
 def row_range(key_row: int, cx: int, p: SphParams, cell_start: wp.array(dtype=wp.int32),
               cell_end: wp.array(dtype=wp.int32)) -> wp.vec2i:
-    """Index range [start, end) of the cells cx-1 .. cx+1 of one row (key_row = key of column 0)."""
-    lo = wp.max(cx - 1, 0)
-    hi = wp.min(cx + 1, p.ncx - 1)
+    """Index range [start, end) of the cells cx-R .. cx+R of one row (key_row = key of column 0)."""
+    lo = wp.max(cx - p.cell_reach, 0)
+    hi = wp.min(cx + p.cell_reach, p.ncx - 1)
     s = int(2147483647)
     e = int(0)
     for c in range(lo, hi + 1):
@@ -73,7 +73,7 @@ def row_range(key_row: int, cx: int, p: SphParams, cell_start: wp.array(dtype=wp
 @wp.func
 def neighbour_row(c: wp.vec3i, dz: int, p: SphParams, cell_start: wp.array(dtype=wp.int32),
                   cell_end: wp.array(dtype=wp.int32)) -> wp.vec2i:
-    """Slot range [start, end) of the 3 cells of row c[1] + dz around cell c = (tank, row, column);
+    """Slot range [start, end) of the 2R + 1 cells of row c[1] + dz around cell c = (tank, row, column);
     empty where that row is outside the tank's grid."""
     cz = c[1] + dz
     if cz < 0 or cz >= p.ncz:
@@ -90,24 +90,30 @@ def cell_of_key(key: int, p: SphParams) -> wp.vec3i:
     return wp.vec3i(w, cz, local - cz * p.ncx)
 
 
-# Gathers of each particle array into sorted order: dst[i] = src[perm[i]].
+# Gathers of each particle array into sorted order: dst[i] = src[perm[i]], with the per-slot EOS values
+# the neighbour passes read (so no separate EOS launch), and the previous-step velocity and density only
+# where the integrator keeps them (Verlet; the symplectic predictor writes its own start values).
 @wp.kernel
-def gather_state(perm: wp.array(dtype=wp.int32),
+def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: int,
                  pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
-                 pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
+                 vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
                  pid: wp.array(dtype=wp.int32), kind: wp.array(dtype=wp.int32), mass: wp.array(dtype=float),
                  o_pos: wp.array(dtype=wp.vec2d), o_vel: wp.array(dtype=wp.vec2), o_rho: wp.array(dtype=float),
-                 o_pos0: wp.array(dtype=wp.vec2d), o_vel0: wp.array(dtype=wp.vec2), o_rho0: wp.array(dtype=float),
+                 o_vel0: wp.array(dtype=wp.vec2), o_rho0: wp.array(dtype=float),
                  o_pid: wp.array(dtype=wp.int32), o_kind: wp.array(dtype=wp.int32),
-                 o_mass: wp.array(dtype=float)):
+                 o_mass: wp.array(dtype=float), press_term: wp.array(dtype=float), sound: wp.array(dtype=float),
+                 volume: wp.array(dtype=float)):
     i = wp.tid()
     j = perm[i]
     o_pos[i] = pos[j]
     o_vel[i] = vel[j]
-    o_rho[i] = rho[j]
-    o_pos0[i] = pos0[j]
-    o_vel0[i] = vel0[j]
-    o_rho0[i] = rho0[j]
+    r = rho[j]
+    o_rho[i] = r
+    if with_previous != 0:
+        o_vel0[i] = vel0[j]
+        o_rho0[i] = rho0[j]
     o_pid[i] = pid[j]
     o_kind[i] = kind[j]
-    o_mass[i] = mass[j]
+    m = mass[j]
+    o_mass[i] = m
+    eos_values(i, r, m, p, press_term, sound, volume)

@@ -55,9 +55,7 @@ class Workspace:
     cell_start: wp.array
     cell_end: wp.array
     grad_rho: wp.array
-    press_term: wp.array  # p / rho^2 per slot (Pa m^6/kg^2)
-    sound: wp.array  # speed of sound per slot (m/s)
-    volume: wp.array  # m / rho per slot (m^2 per m of width)
+    eos: wp.array  # vec4 per slot: (p / rho^2, c, V, rho), kernels.common.eos_values
     drho_dt: wp.array
     accel: wp.array
     grad_c: wp.array
@@ -81,8 +79,8 @@ class Workspace:
             alt=ParticleArrays.empty(n, dev),
             keys=wp.zeros(2 * n, wp.int32, device=dev), perm=wp.zeros(2 * n, wp.int32, device=dev),
             cell_start=wp.zeros(total_cells, wp.int32, device=dev), cell_end=wp.zeros(total_cells, wp.int32, device=dev),
-            grad_rho=wp.zeros(n, wp.vec2, device=dev), press_term=wp.zeros(n, float, device=dev),
-            sound=wp.zeros(n, float, device=dev), volume=wp.zeros(n, float, device=dev), drho_dt=wp.zeros(n, float, device=dev),
+            grad_rho=wp.zeros(n, wp.vec2, device=dev), eos=wp.zeros(n, wp.vec4, device=dev),
+            drho_dt=wp.zeros(n, float, device=dev),
             accel=wp.zeros(n, wp.vec2, device=dev), grad_c=wp.zeros(n, wp.vec2, device=dev),
             div_r=wp.zeros(n, float, device=dev),
             red_acc=wp.zeros(slots, float, device=dev), red_visc=wp.zeros(slots, float, device=dev),
@@ -105,8 +103,7 @@ def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: W
     wp.utils.radix_sort_pairs(ws.keys, ws.perm, n, end_bit=ws.key_bits)
     wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), src.pos, src.vel, src.rho,
                                            src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos, dst.vel, dst.rho,
-                                           dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.press_term, ws.sound,
-                                           ws.volume], device=dev)
+                                           dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos], device=dev)
     ws.cell_start.zero_()
     ws.cell_end.zero_()
     wp.launch(kn.find_cell_ranges, n, inputs=[ws.keys, n, ws.cell_start, ws.cell_end], device=dev)
@@ -118,15 +115,15 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
     p = model.params
     if p.ddt_kind != DDT_RENORMALIZED:
         return
-    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.rho, ws.volume,
-                                                          a.kind, p, ws.grad_rho],
+    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, ws.eos, a.kind,
+                                                          p, ws.grad_rho],
               device=model.device, block_dim=model.config.run.cuda_block_dim)
 
 
 # ---------------------------------------------------------------- 3. forces (continuity, momentum, diffusion, shifting sums)
 def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool):
-    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, a.rho, ws.volume, a.kind,
-                                               ws.grad_rho, ws.press_term, ws.sound, model.params, int(with_shift_terms),
+    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind,
+                                               ws.grad_rho, model.params, int(with_shift_terms),
                                                int(reduce_dt), ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
                                                ws.red_visc, ws.red_vel],
               device=model.device, block_dim=model.config.run.cuda_block_dim)
@@ -176,8 +173,7 @@ def predictor(model: Model, state: State, ws: Workspace, b: ParticleArrays):
     """Half step from t^n to t^n+1/2; the start-of-step values go to the *0 arrays."""
     wp.launch(ki.symplectic_predictor, model.n, inputs=[model.params, state.clock, b.kind, b.pid, model.world,
                                                          _body_poses(model, state), ws.drho_dt, ws.accel, b.mass, b.pos,
-                                                         b.vel, b.rho, b.pos0, b.vel0, b.rho0, ws.press_term, ws.sound,
-                                                         ws.volume],
+                                                         b.vel, b.rho, b.pos0, b.vel0, b.rho0, ws.eos],
               device=model.device)
 
 

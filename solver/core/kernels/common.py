@@ -100,13 +100,15 @@ def sound_speed(rho: float, p: SphParams) -> float:
     return p.c0 * x * x * x
 
 
+# The per-slot EOS record the neighbour passes read in one load: (p / rho^2, c, V = m / rho, rho).
+EOS_PRESS, EOS_SOUND, EOS_VOLUME, EOS_RHO = wp.constant(0), wp.constant(1), wp.constant(2), wp.constant(3)
+
+
 @wp.func
-def eos_values(i: int, rho: float, mass: float, p: SphParams, press_term: wp.array(dtype=float),
-               sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
-    """Slot i's p / rho^2, speed of sound and volume m / rho, so the neighbour passes need not redo them per pair."""
-    press_term[i] = eos_pressure(rho, p) / (rho * rho)
-    sound[i] = sound_speed(rho, p)
-    volume[i] = mass / rho
+def eos_values(i: int, rho: float, mass: float, p: SphParams, eos: wp.array(dtype=wp.vec4)):
+    """Slot i's EOS record (p / rho^2 in Pa m^6/kg^2, speed of sound m/s, volume m^2 per m, density
+    kg/m^3), so the neighbour passes need not redo the EOS per pair and read a neighbour in one load."""
+    eos[i] = wp.vec4(eos_pressure(rho, p) / (rho * rho), sound_speed(rho, p), mass / rho, rho)
 
 
 @wp.func

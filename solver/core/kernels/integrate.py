@@ -207,7 +207,7 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
                          drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2), mass: wp.array(dtype=float),
                          pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                          pos0: wp.array(dtype=wp.vec2d), vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
-                         press_term: wp.array(dtype=float), sound: wp.array(dtype=float), volume: wp.array(dtype=float)):
+                         eos: wp.array(dtype=wp.vec4)):
     """Half step: keeps the start-of-step values in *0 arrays, moves to t + dt/2 and writes the
     mid-step EOS values the corrector's force pass reads."""
     i = wp.tid()
@@ -232,7 +232,7 @@ def symplectic_predictor(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
         if k == KIND_MOVING or k == KIND_HINGED:
             move_boundary(i, pid, bodies, pos, vel)
     rho[i] = r_half
-    eos_values(i, r_half, mass[i], p, press_term, sound, volume)
+    eos_values(i, r_half, mass[i], p, eos)
 
 
 @wp.kernel

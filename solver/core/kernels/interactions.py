@@ -7,8 +7,8 @@ results (no atomics on particle data).
 import warp as wp
 
 from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED
-from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, REDUCE_SLOTS, SphParams,
-                     rel_pos, wendland_grad_factor)
+from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, EOS_PRESS, EOS_RHO, EOS_SOUND, EOS_VOLUME,
+                     REDUCE_SLOTS, SphParams, rel_pos, wendland_grad_factor)
 from .neighbours import cell_of_key, neighbour_row
 
 # The neighbour passes are arithmetic-bound; approximate division and sqrt are accurate enough
@@ -27,13 +27,13 @@ def continuity_term(mj: float, vij: wp.vec2, gw: wp.vec2) -> float:
 
 
 @wp.func
-def artificial_viscosity(vr: float, dot_rr2: float, ci: float, sound: wp.array(dtype=float), j: int, rhoi: float,
-                         rhoj: float, p: SphParams) -> float:
+def artificial_viscosity(vr: float, dot_rr2: float, ci: float, cj: float, rhoi: float, rhoj: float,
+                         p: SphParams) -> float:
     """Monaghan's Pi_ij (eq. 4): -alpha cbar mu / rhobar for approaching pairs (v_ij . r_ij < 0), else 0;
     dot_rr2 = v_ij . r_ij / (r^2 + eta^2), mu = h dot_rr2."""
     pi_visc = float(0.0)
     if vr < 0.0:
-        cbar = 0.5 * (ci + sound[j])
+        cbar = 0.5 * (ci + cj)
         mu = p.h * dot_rr2
         pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
     return pi_visc
@@ -94,7 +94,7 @@ def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
 @wp.kernel
 def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
                           cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
-                          rho: wp.array(dtype=float), volume: wp.array(dtype=float), kind: wp.array(dtype=wp.int32), p: SphParams,
+                          eos: wp.array(dtype=wp.vec4), kind: wp.array(dtype=wp.int32), p: SphParams,
                           grad_rho: wp.array(dtype=wp.vec2)):
     """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only."""
     i = wp.tid()
@@ -102,7 +102,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
         grad_rho[i] = wp.vec2(0.0, 0.0)
         return
     xi = pos[i]
-    rhoi = rho[i]
+    rhoi = eos[i][EOS_RHO]
     m = wp.mat22(0.0, 0.0, 0.0, 0.0)
     g = wp.vec2(0.0, 0.0)
     c = cell_of_key(keys[i], p)
@@ -116,8 +116,9 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
             f = wendland_grad_factor(r2, p)
             if f == 0.0:
                 continue
-            rhoj = rho[j]
-            vj = volume[j]
+            ej = eos[j]
+            rhoj = ej[EOS_RHO]
+            vj = ej[EOS_VOLUME]
             gw = rij * f
             # (r_j - r_i) (x) grad_i W V_j
             m += wp.outer(-rij, gw) * vj
@@ -133,9 +134,9 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
 @wp.kernel
 def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
                cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
-               vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float), volume: wp.array(dtype=float),
-               kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), press_term: wp.array(dtype=float),
-               sound: wp.array(dtype=float), p: SphParams, with_shift_terms: int, reduce_dt: int,
+               vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
+               kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams, with_shift_terms: int,
+               reduce_dt: int,
                drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
                grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float), red_vel: wp.array(dtype=float)):
@@ -148,12 +149,13 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
     i = wp.tid()
     xi = pos[i]
     vi = vel[i]
-    rhoi = rho[i]
+    ei = eos[i]
+    rhoi = ei[EOS_RHO]
     ki = kind[i]
     is_fluid = ki == KIND_FLUID
     takes_force = is_fluid or ki == KIND_HINGED
-    ci = sound[i]
-    pri = press_term[i]
+    ci = ei[EOS_SOUND]
+    pri = ei[EOS_PRESS]
     gri = grad_rho[i]
 
     drho = float(0.0)
@@ -179,8 +181,9 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
                 continue
             gw = rij * f
             vij = vi - vel[j]
-            rhoj = rho[j]
-            vol_j = volume[j]
+            ej = eos[j]
+            rhoj = ej[EOS_RHO]
+            vol_j = ej[EOS_VOLUME]
             mj = vol_j * rhoj
             drho += continuity_term(mj, vij, gw)
             if not takes_force:
@@ -188,7 +191,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
             vr = wp.dot(vij, rij)
             dot_rr2 = vr / (r2 + p.eta2)
             visc_max = wp.max(visc_max, wp.abs(dot_rr2))
-            acc -= momentum_term(gw, mj, pri, press_term[j], artificial_viscosity(vr, dot_rr2, ci, sound, j, rhoi, rhoj, p))
+            acc -= momentum_term(gw, mj, pri, ej[EOS_PRESS],
+                                 artificial_viscosity(vr, dot_rr2, ci, ej[EOS_SOUND], rhoi, rhoj, p))
             if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
                 drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
             if with_shift_terms != 0 and is_fluid:

@@ -101,8 +101,7 @@ def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: in
                  o_pos: wp.array(dtype=wp.vec2d), o_vel: wp.array(dtype=wp.vec2), o_rho: wp.array(dtype=float),
                  o_vel0: wp.array(dtype=wp.vec2), o_rho0: wp.array(dtype=float),
                  o_pid: wp.array(dtype=wp.int32), o_kind: wp.array(dtype=wp.int32),
-                 o_mass: wp.array(dtype=float), press_term: wp.array(dtype=float), sound: wp.array(dtype=float),
-                 volume: wp.array(dtype=float)):
+                 o_mass: wp.array(dtype=float), eos: wp.array(dtype=wp.vec4)):
     i = wp.tid()
     j = perm[i]
     o_pos[i] = pos[j]
@@ -116,4 +115,4 @@ def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: in
     o_kind[i] = kind[j]
     m = mass[j]
     o_mass[i] = m
-    eos_values(i, r, m, p, press_term, sound, volume)
+    eos_values(i, r, m, p, eos)

@@ -17,17 +17,9 @@ D2="configs/paper/wc4.yaml --set flaps.count=2 --set flaps.spacing_wavelengths=1
 C="--device cuda --cache-dir runs/cache"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$out/gpu.txt"
 quiet() { tr '\r' '\n' | grep -v "^Module" ; }
-# Workaround (package bug, solver/flume/wave_scene.py): a JONSWAP scene's paddle.amplitude is a numpy
-# float that yaml.safe_dump rejects when writing config.yaml; py3 MODULE ARGS runs the module with numpy
-# scalars made dumpable as plain floats/ints.
-PYFIX='import sys, runpy, yaml, numpy as np
-yaml.SafeDumper.add_multi_representer(np.floating, lambda d, x: d.represent_float(float(x)))
-yaml.SafeDumper.add_multi_representer(np.integer, lambda d, x: d.represent_int(int(x)))
-sys.argv = sys.argv[1:]; runpy.run_module(sys.argv[0], run_name="__main__", alter_sys=True)'
-py3() { python3 -c "$PYFIX" "$@"; }
 case $stage in
   waves)
-    py3 solver.cli run configs/paper/wc4.yaml --set flaps.count=0 --set waves.height_over_dp=4.9 $SEA \
+    python3 -m solver.cli run configs/paper/wc4.yaml --set flaps.count=0 --set waves.height_over_dp=4.9 $SEA \
       --set run.duration_s=32 --device cuda --out runs/sea_waves 2>&1 | quiet | tail -15
     python3 - <<'PY' | tee "$out/sea_waves.txt"
 import json
@@ -45,13 +37,13 @@ print(json.dumps({k: v for k, v in (find(s) or {}).items() if k in keys}, indent
 PY
     cp runs/sea_waves/summary.json "$out/sea_waves_summary.json" ;;
   sea)
-    py3 agents.cli search $S1 $C --count 24 --out runs/search/sea 2>&1 | quiet | tail -6
+    python3 -m agents.cli search $S1 $C --count 24 --out runs/search/sea 2>&1 | quiet | tail -6
     cp runs/search/sea/search.json "$out/sea_search.json"
-    timeout -s TERM ${TRAIN_LIMIT_S:-270} python3 -c "$PYFIX" agents.cli train $S1 $C --algo sac --num-envs 64 --timesteps 80000 \
+    timeout -s TERM ${TRAIN_LIMIT_S:-270} python3 -m agents.cli train $S1 $C --algo sac --num-envs 64 --timesteps 80000 \
       --seed 0 --torch-device cuda --out runs/train/sea_sac --no-progress 2>&1 | quiet | tail -8
     cp runs/train/sea_sac/summary.json "$out/sea_train_summary.json" 2>/dev/null
     cp runs/train/sea_sac/progress*.csv "$out/" 2>/dev/null
-    py3 agents.cli compare configs/paper/wc4.yaml $C --policy runs/train/sea_sac --policy best-constant \
+    python3 -m agents.cli compare configs/paper/wc4.yaml $C --policy runs/train/sea_sac --policy best-constant \
       --count 24 --policy linear-optimum --policy best-switched --out runs/compare/sea_sac 2>&1 | quiet | tail -10
     cp runs/compare/sea_sac/summary.json "$out/sea_compare_summary.json"
     cp runs/compare/sea_sac/energy.png "$out/sea_energy.png" ;;

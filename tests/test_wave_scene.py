@@ -87,3 +87,21 @@ def test_jonswap_paddle_runs_on_the_cpu():
     dx = sim.particles()["pos"][top, 0] - rest[top, 0]
     # Rotation about the bed hinge: x' = x cos(theta) + z sin(theta).
     assert dx == pytest.approx(rest[top, 0] * (np.cos(theta) - 1) + rest[top, 1] * np.sin(theta), abs=1e-5)
+
+
+def test_jonswap_scene_is_written_as_plain_numbers_with_the_sea_flux():
+    """The resolved config of a sea dumps as YAML (no numpy scalars), and its incident flux is the
+    components' sum: with Hm0 = 4 sqrt(m0), about half that of a regular wave of height Hm0 at Tp."""
+    import math
+
+    import numpy as np
+    import yaml
+
+    cfg, sc = resolve_wave_scene(load_config("configs/paper/wc4.yaml", ["waves.kind=jonswap", "waves.order=1", "waves.seed=1"]))
+    yaml.safe_dump(cfg.to_dict())
+    assert all(type(v) is float for v in sc.paddle_amplitudes + sc.paddle_omegas_rad_s + sc.paddle_phases_rad)
+    a, w, _ = wt.jonswap_components(sc.height_m, sc.period_s, 3.3, 64, 1)
+    summed = np.sum(0.5 * 1000.0 * 9.81 * a**2 * wt.group_velocity(2 * math.pi / w, sc.depth_m))
+    assert sc.energy_flux_w_m == pytest.approx(summed, rel=1e-12)
+    regular = float(wt.energy_flux(sc.height_m, sc.period_s, sc.depth_m))
+    assert 0.4 < sc.energy_flux_w_m / regular < 0.6

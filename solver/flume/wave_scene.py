@@ -33,7 +33,7 @@ class WaveScene:
     wavelength_m: float
     kd: float
     group_velocity_m_s: float
-    energy_flux_w_m: float
+    energy_flux_w_m: float  # incident flux E c_g of the target wave (W/m); a JONSWAP sea: summed over its components
     tank_length_m: float
     dp_m: float
     structure_x_m: float
@@ -145,10 +145,14 @@ def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         a, omegas_arr, phases_arr = wt.jonswap_components(H, T, w.gamma, w.components, w.seed)
         kd_i = wt.wavenumber(2 * math.pi / omegas_arr, d, g) * d
         if w.paddle == "flap":
-            amps = list(np.arctan(2 * a / wt.flap_height_to_stroke(kd_i) / (2 * d)))
+            amps = np.arctan(2 * a / wt.flap_height_to_stroke(kd_i) / (2 * d))
         else:
-            amps = list(a / wt.piston_height_to_stroke(kd_i))
-        omegas, phases = list(omegas_arr), list(phases_arr)
+            amps = a / wt.piston_height_to_stroke(kd_i)
+        # Plain floats: the resolved config and the scene are written as YAML and JSON.
+        amps, omegas, phases = ([float(v) for v in arr] for arr in (amps, omegas_arr, phases_arr))
+        # The sea's flux is its components' sum, rho g a_i^2 / 2 c_g(omega_i) (half that of a regular
+        # wave of height Hm0: E = rho g Hm0^2 / 16).
+        flux = float(np.sum(0.5 * cfg.sph.rho0_kg_m3 * g * a**2 * wt.group_velocity(2 * math.pi / omegas_arr, d, g)))
         generation = f"first-order JONSWAP ({w.components} components, gamma {w.gamma}, seed {w.seed}), {w.paddle}"
     elif w.order == 2:
         # Schaffer (1996) with 200 local modes: the 2 omega paddle motion that cancels the free wave.
@@ -183,7 +187,7 @@ def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
     scene = WaveScene(
         height_m=H, period_s=T, depth_m=d, wavelength_m=L, kd=kd,
         group_velocity_m_s=float(wt.group_velocity(T, d, g)),
-        energy_flux_w_m=float(wt.energy_flux(H, T, d, cfg.sph.rho0_kg_m3, g)),
+        energy_flux_w_m=flux if w.kind == "jonswap" else float(wt.energy_flux(H, T, d, cfg.sph.rho0_kg_m3, g)),
         tank_length_m=length, dp_m=dp, structure_x_m=x_struct, damping_start_x_m=damp_start,
         damping_length_m=damp_len, gauges_x_m=gauges, reflection_gauges=reflection,
         structure_gauge=structure_gauge,

@@ -60,7 +60,7 @@ class OWSCEnv(gym.Env):
     the incident wave brings to a 1 m wide flap in that time: reward = sum_f dE_f / (P_inc dt), with
     dE_f from the solver's float64 absorbed-energy counter (nu Omega^2 summed over every solver
     step), P_inc = ``scene.energy_flux_w_m`` (target wave height, eq. 17 of the paper; a JONSWAP
-    sea: the sum over its components, rho g Hm0^2 / 16 c_g in deep water terms) and dt the
+    sea: the sum over its components, about rho g Hm0^2 c_g / 16) and dt the
     control interval. A step's reward is the capture factor of that interval; an episode's mean
     reward is the episode's capture factor. ``info`` has per flap ``power_w`` (W/m, mean over the
     interval) and ``energy_j`` (J/m), and ``incident_flux_w_m``.

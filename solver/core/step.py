@@ -2,7 +2,8 @@
 
 Phases (function: kernel):
 
-1. sort                ``sort_particles``: neighbours.compute_cell_keys, radix sort, gather_state
+1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also clears the cell
+                       ranges), radix sort, gather_state
                        (which also writes each slot's EOS values: p / rho^2, c, V), find_cell_ranges.
                        Also the first check: a particle outside its tank's grid.
 2. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
@@ -99,13 +100,12 @@ def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: W
     and the previous-step velocity and density where ``with_previous``), cell ranges of dst."""
     n, dev = model.n, model.device
     wp.launch(kn.compute_cell_keys, n, inputs=[src.pos, model.world, src.pid, model.grid_origin, model.params,
-                                                ws.keys, ws.perm, ws.fail_info, ws.fail_vals, state.clock], device=dev)
+                                                ws.keys, ws.perm, ws.fail_info, ws.fail_vals, state.clock,
+                                                ws.cell_start, ws.cell_end, n], device=dev)
     wp.utils.radix_sort_pairs(ws.keys, ws.perm, n, end_bit=ws.key_bits)
     wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), src.pos, src.vel, src.rho,
                                            src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos, dst.vel, dst.rho,
                                            dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos], device=dev)
-    ws.cell_start.zero_()
-    ws.cell_end.zero_()
     wp.launch(kn.find_cell_ranges, n, inputs=[ws.keys, n, ws.cell_start, ws.cell_end], device=dev)
 
 

@@ -16,8 +16,17 @@ def compute_cell_keys(pos: wp.array(dtype=wp.vec2d), world: wp.array(dtype=wp.in
                       pid: wp.array(dtype=wp.int32), grid_origin: wp.array(dtype=wp.vec2d),
                       p: SphParams, keys: wp.array(dtype=wp.int32), perm: wp.array(dtype=wp.int32),
                       fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
-                      clock: wp.array(dtype=wp.float64, ndim=2)):
+                      clock: wp.array(dtype=wp.float64, ndim=2), cell_start: wp.array(dtype=wp.int32),
+                      cell_end: wp.array(dtype=wp.int32), n: int):
+    """Each slot's cell key (and perm = identity for the sort); also clears the cell ranges, slot i
+    the cells i, i + n, ... (find_cell_ranges fills the occupied ones after the sort), which saves
+    two memset launches per sort."""
     i = wp.tid()
+    c = i
+    while c < cell_end.shape[0]:
+        cell_start[c] = 0
+        cell_end[c] = 0
+        c += n
     w = world[pid[i]]
     o = grid_origin[w]
     x = pos[i]
@@ -39,7 +48,7 @@ def compute_cell_keys(pos: wp.array(dtype=wp.vec2d), world: wp.array(dtype=wp.in
 @wp.kernel
 def find_cell_ranges(keys: wp.array(dtype=wp.int32), n: int, cell_start: wp.array(dtype=wp.int32),
                      cell_end: wp.array(dtype=wp.int32)):
-    """cell_start/cell_end (pre-zeroed) get [first, last + 1) of each occupied cell."""
+    """cell_start/cell_end (cleared by compute_cell_keys) get [first, last + 1) of each occupied cell."""
     i = wp.tid()
     k = keys[i]
     if i == 0:

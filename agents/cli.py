@@ -1,7 +1,7 @@
 """The ``owsc`` command: the solver's commands and those that run policies through the env.
 
 ``owsc run | grid | bench | config-table`` are the solver's (solver.cli, which knows nothing of the
-env); ``owsc evaluate | train | search | compare`` are the agents' (agents.evaluate, .train, .search, .compare). Only the chosen command's module is imported,
+env); ``owsc evaluate | train | search | compare | sweep`` are the agents' (agents.evaluate, .train, .search, .compare, .sweep). Only the chosen command's module is imported,
 so ``owsc run`` loads no Gymnasium.
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 
 AGENT_COMMANDS = {"evaluate": "agents.evaluate", "train": "agents.train", "search": "agents.search",
-                  "compare": "agents.compare"}
+                  "compare": "agents.compare", "sweep": "agents.sweep"}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,7 +26,8 @@ def main(argv: list[str] | None = None) -> int:
         print("owsc evaluate CONFIG --policy constant|classical|RUN_DIR ...: a policy through the env (owsc evaluate -h)\n"
               "owsc train CONFIG --algo ppo|sac ...: an SB3 agent on a batch of tanks (owsc train -h)\n"
               "owsc search CONFIG --controller constant|switched ...: the best damping, one batched episode (owsc search -h)\n"
-              "owsc compare CONFIG --policy SPEC ...: several policies on identical starts, gains and charts (owsc compare -h)\n")
+              "owsc compare CONFIG --policy SPEC ...: several policies on identical starts, gains and charts (owsc compare -h)\n"
+              "owsc sweep GRID [--only PATTERN ...] ...: a case grid through the env, batched by layout, one table (owsc sweep -h)\n")
     return solver_main(argv)
 
 

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
+def write_bytes(path: Path, data: bytes) -> None:
+    """Writes ``data`` to ``path`` whole or not at all: a temporary file in the same folder, fsynced, renamed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -41,7 +42,7 @@ def _umask() -> int:
 
 
 def write_text(path: Path, text: str) -> None:
-    _atomic_write_bytes(path, text.encode())
+    write_bytes(path, text.encode())
 
 
 def write_json(path: Path, obj) -> None:
@@ -75,7 +76,7 @@ def read_csv_columns(path: Path, columns: list[str]) -> dict[str, np.ndarray]:
 def write_npz(path: Path, **arrays) -> None:
     buf = io.BytesIO()
     np.savez_compressed(buf, **arrays)
-    _atomic_write_bytes(path, buf.getvalue())
+    write_bytes(path, buf.getvalue())
 
 
 def _json_default(o):
@@ -152,4 +153,4 @@ def write_png(path: Path, fig, dpi: int = 130) -> None:
     buf = io.BytesIO()
     fig.tight_layout()
     fig.savefig(buf, format="png", dpi=dpi)
-    _atomic_write_bytes(Path(path), buf.getvalue())
+    write_bytes(Path(path), buf.getvalue())

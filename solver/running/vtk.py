@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import _atomic_write_bytes
+from .output import write_bytes
 
 
 def particles_vtk_bytes(parts: dict, time_s: float) -> bytes:
@@ -46,7 +46,7 @@ def particles_vtk_bytes(parts: dict, time_s: float) -> bytes:
 
 
 def write_particles_vtk(path: Path, parts: dict, time_s: float) -> None:
-    _atomic_write_bytes(Path(path), particles_vtk_bytes(parts, time_s))
+    write_bytes(Path(path), particles_vtk_bytes(parts, time_s))
 
 
 def read_particles_vtk(path: Path) -> dict:

@@ -1,0 +1,341 @@
+"""``owsc sweep``: the cases of a grid file run through the env, those that differ only in their PTO damping
+as the tanks of one OWSCVectorEnv, into one table.
+
+    owsc sweep GRID [--only PATTERN ...] [--out DIR] [--device cpu|cuda] [--max-tanks N]
+               [--control-interval-s S] [--set K=V ...] [--cache-dir DIR] [--no-progress]
+
+Cases: the runs of GRID (solver.running.grid.expand_grid), with ``--set`` on top of each; ``--only`` keeps
+the cases whose name matches any of the fnmatch patterns (a pattern matching nothing is an error). Cases
+whose resolved configs are equal apart from ``pto.damping`` share a tank layout; each such group runs as
+batches of at most ``--max-tanks`` tanks of one OWSCVectorEnv, one tank per case, each driven through
+``env.step`` by ConstantDamping at the case's damping (agents.search.run_candidates). Tanks are independent
+(a tank runs the same in any batch, bit for bit on the CPU), so the batching does not change a result.
+
+Window: the one ``owsc run`` of the case measures its power over (solver.bodies.flap_power.flap_power_summary):
+the whole wave periods T, at most 5, that end at ``run.duration_s``, none starting before the waves have
+reached the last flap and settled (solver.flume.analysis.arrival_time_s: ramp + travel at the group
+velocity + 2 T; in a run too short for that, none before duration - 2 T). At WC4: 11.54-20.54 s.
+To measure that window on the case's own damping history, each tank's episode starts from the env's
+warm start at the first control interval ``w`` (0 < w <= S) and runs to ``run.duration_s`` at the case's
+damping, as ``owsc run`` does from t = 0. Only the shared warm-up [0, w] runs at one damping (the
+group's lowest); the paddle's waves take seconds to reach a flap, so the flap then has only the
+start-up's small motion, whatever its damping. The recipe of benchmarks/gpu_env.sh (``owsc evaluate
+--warmup-s t0 --episode-s t1-t0``) would simulate each tank 2.3x less at WC4, but every tank would enter
+the window from one warm-up at one damping and then switch: not the run of its case. The control
+interval is S shortened to a whole fraction of T, so that the window's ends are samples of the energy
+counter. A run that leaves no whole period after w is refused; where owsc run's window would begin
+before w (runs shorter than 2 T + w), it begins at w.
+
+Output, in DIR (default runs/sweep/<grid stem>): ``results.parquet`` and ``results.csv`` (the same rows,
+in grid order), one row per case: ``case``, ``layout``, ``shape``, ``wave_condition`` (the config file's
+name, e.g. wc4), ``flaps``, ``spacing_wavelengths`` (null for one flap), ``damping`` (N m s/rad per m),
+mean PTO power ``power_total_w`` and ``power_<f>_w`` (W/m, from the absorbed-energy counter over the
+window), ``capture_factor_total`` and ``capture_factor_<f>`` (over ``incident_energy_flux_w_m``, the
+energy flux of the target wave by linear theory, eq. 17 of the paper, 1 m of flap width: the P_inc of
+the env's reward and of owsc run's capture_factor), ``angle_amplitude_<f>_rad`` (first harmonic over
+the window), ``window_start_s``, ``window_end_s``, ``dp_m``, ``particles_per_tank``, ``tanks_in_batch``,
+``wall_time_per_tank_s`` (the batch's wall time, env and warm-up included, over its tanks), ``device``,
+``diverged`` and ``divergence`` (what failed; null when healthy; dp, particles and device are null where
+the shared warm-up diverged, before the env was made). Per-flap columns go up to the grid's
+largest flap count; they are null where a case has fewer flaps, and every power, capture factor and
+amplitude of a diverged case is null (never NaN). ``sweep.json``: the grid, a hash of its expanded
+cases (names and overrides) with ``--set`` and ``--control-interval-s``, the commands.
+
+Resumable: the table is rewritten whole (temporary file + rename) after each batch, so a killed sweep
+leaves the last complete table; run the same command again and the cases in the table are skipped. A
+DIR holding a sweep of another grid (another hash) is refused. Exit codes: 0 done, 1 a case diverged
+(its row says how), 2 bad input (``owsc sweep: error: ...`` naming the cause).
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import hashlib
+import json
+import math
+import shlex
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+TABLE, CSV, META = "results.parquet", "results.csv", "sweep.json"
+
+
+@dataclass
+class Case:
+    name: str
+    layout: str
+    config_path: str
+    overrides: list[str]  # the grid's and --set's
+    cfg: object  # solver.config.Config, resolved from the two
+    damping: float  # N m s/rad per m, every flap
+
+
+def load_cases(grid: Path, sets: list[str]) -> list[Case]:
+    """Every case of the grid with ``sets`` on top, validated; ValueError naming the case and the cause."""
+    import yaml
+
+    from solver.config import load_config
+    from solver.errors import ConfigError
+    from solver.running.grid import expand_grid
+
+    runs = expand_grid(grid)
+    layouts = list((yaml.safe_load(grid.read_text()).get("layouts") or {"run": None}))
+    cases, seen = [], {}
+    for r in runs:
+        try:
+            cfg = load_config(r.config_path, list(r.overrides) + sets)
+        except ConfigError as e:
+            raise ValueError(f"case {r.name}: {e}") from None
+        if cfg.case != "waves" or cfg.flaps.count < 1:
+            raise ValueError(f"case {r.name}: needs a wave scene with flaps, got case {cfg.case!r} with {cfg.flaps.count} flaps")
+        if len(set(cfg.pto.damping)) != 1:
+            raise ValueError(f"case {r.name}: pto.damping must be one value for every flap, got {cfg.pto.damping}")
+        key = json.dumps(cfg.to_dict(), sort_keys=True, default=str)
+        if key in seen:
+            raise ValueError(f"cases {seen[key]} and {r.name} have the same config (an axis that changes nothing?)")
+        seen[key] = r.name
+        layout = max((k for k in layouts if r.name == k or r.name.startswith(f"{k}_")), key=len)
+        cases.append(Case(r.name, layout, r.config_path, list(r.overrides) + sets, cfg, cfg.pto.damping[0]))
+    return cases
+
+
+def grid_hash(cases: list[Case], control_interval_s: float) -> str:
+    """Hash of every case's name, config file and overrides (the grid's and --set's) and the control interval."""
+    runs = [[c.name, c.config_path, c.overrides] for c in cases]
+    text = json.dumps({"runs": runs, "control_interval_s": control_interval_s}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def layout_groups(cases: list[Case]) -> list[list[Case]]:
+    """The cases by tank layout (resolved config without pto.damping), in grid order."""
+    groups: dict[str, list[Case]] = {}
+    for c in cases:
+        d = c.cfg.to_dict()
+        d["pto"].pop("damping")
+        groups.setdefault(json.dumps(d, sort_keys=True, default=str), []).append(c)
+    return list(groups.values())
+
+
+def episode_plan(cfg, control_interval_s: float) -> tuple[float, float, float]:
+    """(control interval, warm-up w, episode length), s: the interval a whole fraction of T, the episode
+    from w (0 < w <= interval) to run.duration_s in whole intervals. ValueError if no whole period fits."""
+    period, end = cfg.waves.period_s, cfg.run.duration_s
+    dt = period / math.ceil(period / control_interval_s - 1e-9)
+    steps = math.ceil(end / dt - 1e-9) - 1
+    if steps * dt < period * (1 - 1e-9):
+        raise ValueError(f"run.duration_s = {end:g} s leaves no whole wave period (T = {period:g} s) after the "
+                         f"first control interval ({dt:g} s) to measure")
+    return dt, end - steps * dt, steps * dt
+
+
+def measure(t_s, angle_rad, energy_j, damping, scene) -> dict:
+    """solver.bodies.flap_power.power_summary of one tank's samples (arrays [sample, flap], ``t_s`` the
+    simulation time from w on) over owsc run's window: flap_power_summary's earliest start, but not before w."""
+    from solver.bodies.flap_power import power_summary
+    from solver.flume.analysis import arrival_time_s
+
+    steady = min(arrival_time_s(scene, max(scene.flaps_x_m)), t_s[-1] - 2 * scene.period_s)
+    return power_summary(t_s, angle_rad, energy_j, damping, scene.period_s, max(steady, t_s[0]))
+
+
+def schema(max_flaps: int):
+    import pyarrow as pa
+
+    f64, per_flap = pa.float64(), range(max_flaps)
+    return pa.schema(
+        [("case", pa.string()), ("layout", pa.string()), ("shape", pa.string()), ("wave_condition", pa.string()),
+         ("flaps", pa.int64()), ("spacing_wavelengths", f64), ("damping", f64), ("power_total_w", f64)]
+        + [(f"power_{f}_w", f64) for f in per_flap] + [("capture_factor_total", f64)]
+        + [(f"capture_factor_{f}", f64) for f in per_flap] + [(f"angle_amplitude_{f}_rad", f64) for f in per_flap]
+        + [("window_start_s", f64), ("window_end_s", f64), ("incident_energy_flux_w_m", f64), ("dp_m", f64),
+           ("particles_per_tank", pa.int64()), ("tanks_in_batch", pa.int64()), ("wall_time_per_tank_s", f64),
+           ("device", pa.string()), ("diverged", pa.bool_()), ("divergence", pa.string())])
+
+
+def write_table(out: Path, rows: list[dict], sch) -> None:
+    """results.parquet and results.csv, each written whole to a temporary name and renamed."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    from solver.running import output
+
+    table = pa.Table.from_pylist(rows, schema=sch)
+    for name, write in ((CSV, pacsv.write_csv), (TABLE, pq.write_table)):
+        sink = pa.BufferOutputStream()
+        write(table, sink)
+        output.write_bytes(out / name, sink.getvalue().to_pybytes())
+
+
+def read_rows(out: Path) -> list[dict]:
+    import pyarrow.parquet as pq
+
+    return pq.read_table(out / TABLE).to_pylist() if (out / TABLE).is_file() else []
+
+
+def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, device, cache_dir) -> list[dict]:
+    """The rows of ``batch`` (cases of ``group``, one layout) as the tanks of one OWSCVectorEnv."""
+    from solver.config import parse_override
+    from solver.errors import SimulationDiverged
+
+    from . import env_args
+    from .search import constant, run_candidates
+
+    first = group[0]  # the env is the group's, whatever the batch
+    dt, warmup, episode = episode_plan(first.cfg, control_interval_s)
+    dampings = [c.damping for c in group]
+    lo, hi = min(dampings), max(dampings)
+    overrides = [o for o in first.overrides if parse_override(o)[0] != "pto.damping"] + [f"pto.damping={lo!r}"]
+    spec = {"config": first.config_path, "overrides": overrides,
+            "args": {"control_interval_s": dt, "episode_s": episode, "warmup_s": warmup, "warm_phases": 1,
+                     "nu_min": lo, "nu_max": hi if hi > lo else lo + 1.0, "damping_map": "linear"}}
+    wall0, venv, failure = time.perf_counter(), None, None
+    try:
+        venv, _ = env_args.make_vector_env(spec, len(batch), device, cache_dir)
+        scores = run_candidates(venv, [constant(c.damping) for c in batch], [0])
+    except SimulationDiverged as e:  # in the warm-up: every tank of the batch
+        venv, failure = None, str(e)
+    wall = time.perf_counter() - wall0
+    sim = venv.sim if venv is not None else None
+    rows = []
+    for i, c in enumerate(batch):
+        f = c.cfg.flaps
+        row = {"case": c.name, "layout": c.layout, "shape": f.shape, "wave_condition": Path(c.config_path).stem,
+               "flaps": f.count, "spacing_wavelengths": f.spacing_wavelengths if f.count > 1 and f.x_m is None else None,
+               "damping": c.damping, "dp_m": sim.config.sph.dp if sim else None,
+               "particles_per_tank": sim.model.n_per_tank if sim else None, "tanks_in_batch": len(batch),
+               "wall_time_per_tank_s": wall / len(batch), "device": sim.device_name if sim else None,
+               "diverged": True, "divergence": failure}
+        if sim is not None:
+            ep, scene = scores.episode, venv.tanks.scene
+            s = measure(warmup + ep.t_s, ep.angle_rad[:, i], ep.energy_j[:, i], ep.damping[:, i], scene)
+            power, flux = np.array(s["mean_power_w"]), venv.tanks.flux_w_m
+            cause = None
+            if ep.diverged[i]:
+                cause = ep.divergence[i] or "diverged"
+            elif not np.isfinite(power).all():  # the env lets nothing non-finite through; never a NaN in the table
+                cause = "non-finite power"
+            healthy = cause is None
+            row.update({"diverged": not healthy, "divergence": cause,
+                        "window_start_s": s["power_window_s"][0], "window_end_s": s["power_window_s"][1],
+                        "incident_energy_flux_w_m": flux})
+            if healthy:
+                row.update({"power_total_w": float(power.sum()), "capture_factor_total": float(power.sum() / flux)})
+                for k in range(f.count):
+                    row.update({f"power_{k}_w": float(power[k]), f"capture_factor_{k}": float(power[k] / flux),
+                                f"angle_amplitude_{k}_rad": s["theta_amplitude_rad"][k]})
+        rows.append(row)
+    return rows
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="owsc sweep", description=__doc__.split("\n\n")[0])
+    p.add_argument("grid", help="grid YAML file (e.g. configs/paper/grid.yaml, configs/tiny/grid.yaml)")
+    p.add_argument("--only", action="append", default=[], metavar="PATTERN",
+                   help="run only the cases whose name matches this fnmatch pattern (repeatable: any of them)")
+    p.add_argument("--out", default=None, help="the sweep's folder, resumed if it holds this sweep (default runs/sweep/<grid stem>)")
+    p.add_argument("--device", choices=("cpu", "cuda"), default=None, help="default: CUDA when present")
+    p.add_argument("--max-tanks", type=int, default=64, help="tanks per batch at most (default 64)")
+    p.add_argument("--control-interval-s", type=float, default=0.1,
+                   help="control interval (s, default 0.1; shortened to a whole fraction of the wave period)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="config override for every case, as for owsc run")
+    p.add_argument("--cache-dir", default=None, help="warm-start cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def _open_out(out: Path, meta: dict, parser) -> None:
+    """Makes ``out`` a folder of this sweep: new, empty, or holding a sweep.json of the same hash."""
+    from solver.running import output
+
+    if out.exists() and not out.is_dir():
+        parser.error(f"argument --out: {out} is a file; give a folder")
+    if out.is_dir() and any(out.iterdir()):
+        try:
+            old = json.loads((out / META).read_text())
+        except (OSError, ValueError):
+            parser.error(f"argument --out: {out} is not empty and holds no {META}: not a sweep folder")
+        if old.get("grid_hash") != meta["grid_hash"]:
+            parser.error(f"argument --out: {out} holds a sweep of another grid, --set or --control-interval-s "
+                         f"({old.get('grid')}, hash {old.get('grid_hash')}; this sweep's is {meta['grid_hash']}); "
+                         "choose another folder")
+        meta = {**old, "resumes": old.get("resumes", []) + [meta["command"]]}
+    output.write_json(out / META, meta)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
+    grid = Path(args.grid)
+    if not grid.is_file():
+        parser.error(f"argument grid: no such file {grid}")
+    if args.max_tanks < 1:
+        parser.error(f"argument --max-tanks: must be >= 1, got {args.max_tanks}")
+    if not (math.isfinite(args.control_interval_s) and args.control_interval_s > 0):
+        parser.error(f"argument --control-interval-s: must be finite and > 0, got {args.control_interval_s}")
+    from solver.running.runner import check_scene
+
+    try:
+        cases = load_cases(grid, args.overrides)
+    except ValueError as e:  # a bad case, or solver.ConfigError of a bad grid file
+        parser.error(str(e))
+    for pattern in args.only:
+        if not any(fnmatch.fnmatchcase(c.name, pattern) for c in cases):
+            parser.error(f"argument --only: {pattern!r} matches no case of {grid}")
+    chosen = {c.name for c in cases if not args.only or any(fnmatch.fnmatchcase(c.name, p) for p in args.only)}
+    groups = layout_groups(cases)
+    for g in groups:
+        if any(c.name in chosen for c in g):
+            try:
+                episode_plan(g[0].cfg, args.control_interval_s)
+                check_scene(g[0].cfg)
+            except ValueError as e:  # solver.ConfigError too: a layout that cannot be built
+                parser.error(f"case {g[0].name}: {e}")
+    out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
+    command = "owsc sweep " + shlex.join(argv)
+    _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s),
+                    "command": command, "set": args.overrides, "control_interval_s": args.control_interval_s,
+                    "cases": len(cases),
+                    "window": "owsc run's power window of each case, each tank at its damping from the first "
+                              "control interval on (agents/sweep.py)"}, parser)
+
+    import warp as wp
+
+    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    order = {c.name: i for i, c in enumerate(cases)}
+    sch = schema(max(c.cfg.flaps.count for c in cases))
+    rows = {r["case"]: r for r in read_rows(out)}
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        tqdm = None
+    bar = tqdm(total=len(chosen), initial=len(chosen & rows.keys()), unit="case", disable=args.no_progress,
+               dynamic_ncols=True) if tqdm else None
+    ran = 0
+    for g in groups:
+        todo = [c for c in g if c.name in chosen and c.name not in rows]
+        for k in range(0, len(todo), args.max_tanks):
+            batch = todo[k:k + args.max_tanks]
+            for r in run_batch(batch, g, args.control_interval_s, args.device, args.cache_dir):
+                rows[r["case"]] = r
+            write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
+            ran += len(batch)
+            if bar is not None:
+                bar.update(len(batch))
+    if bar is not None:
+        bar.close()
+    diverged = sorted(n for n in chosen if rows[n]["diverged"])
+    print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran} from the table), {len(diverged)} diverged"
+          + (f" ({', '.join(diverged[:5])}{', ...' if len(diverged) > 5 else ''})" if diverged else "") + f"; wrote {out}")
+    return 1 if diverged else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

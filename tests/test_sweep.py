@@ -1,0 +1,210 @@
+"""owsc sweep (agents/sweep.py): the tiny grid through the env into one table; owsc run's window; a batch
+equals its tanks run alone; resume after SIGKILL; divergence rows; bad input (CPU)."""
+
+import json
+import math
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.csv as pacsv
+import pyarrow.parquet as pq
+import pytest
+
+from agents import sweep
+from solver.bodies.flap_power import flap_power_summary
+from solver.config import load_config
+from solver.scene.build import resolve_wave_scene
+
+GRID = "configs/tiny/grid.yaml"
+CASES = ["single_damping-0.5", "single_damping-2", "dual_damping-0.5", "dual_damping-2"]
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("owsc_cache")
+
+
+def argv(out, cache, *extra):
+    return [GRID, "--device", "cpu", "--out", str(out), "--cache-dir", str(cache), "--no-progress", *extra]
+
+
+def rows(out):
+    return pq.read_table(out / "results.parquet").to_pylist()
+
+
+def run_killed_after_first_batch(args, out):
+    """owsc sweep ARGS in a subprocess, killed with SIGKILL as soon as its first table is written."""
+    proc = subprocess.Popen([sys.executable, "-m", "agents.cli", "sweep", *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 300
+        while not (out / "results.parquet").exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait()
+    return rows(out)
+
+
+def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
+    """The tiny grid (2 layouts x 2 dampings, a batch per layout), killed after its first batch: the table
+    holds that batch; run again, the sweep runs only the other one, and the table has every case once."""
+    out = tmp_path / "sweep"
+    before = run_killed_after_first_batch(argv(out, cache, "--max-tanks", "2"), out)
+    assert [r["case"] for r in before] == CASES[:2]  # the second batch takes seconds: it was killed in it
+    assert sweep.main(argv(out, cache, "--max-tanks", "2")) == 0
+    assert "4 cases (2 run now, 2 from the table), 0 diverged" in capsys.readouterr().out
+    table = pq.read_table(out / "results.parquet")
+    got = table.to_pylist()
+    assert [r["case"] for r in got] == CASES and got[:2] == before  # grid order, each once; the first batch untouched
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["grid"] == GRID and len(meta["grid_hash"]) == 16 and meta["command"].startswith("owsc sweep " + GRID)
+    assert len(meta["resumes"]) == 1
+
+    per_flap = lambda name: [name.format(f) for f in range(2)]  # noqa: E731
+    assert table.column_names == (["case", "layout", "shape", "wave_condition", "flaps", "spacing_wavelengths", "damping",
+                                   "power_total_w"] + per_flap("power_{}_w") + ["capture_factor_total"]
+                                  + per_flap("capture_factor_{}") + per_flap("angle_amplitude_{}_rad")
+                                  + ["window_start_s", "window_end_s", "incident_energy_flux_w_m", "dp_m",
+                                     "particles_per_tank", "tanks_in_batch", "wall_time_per_tank_s", "device",
+                                     "diverged", "divergence"])
+    types = {f.name: f.type for f in table.schema}
+    assert all(types[c] == pa.string() for c in ("case", "layout", "shape", "wave_condition", "device", "divergence"))
+    assert all(types[c] == pa.int64() for c in ("flaps", "particles_per_tank", "tanks_in_batch"))
+    assert types["diverged"] == pa.bool_() and types["power_1_w"] == types["dp_m"] == pa.float64()
+    assert pacsv.read_csv(out / "results.csv").to_pylist() == got  # the same rows
+    for r in got:
+        n = r["flaps"]
+        assert r["layout"] == r["case"].split("_")[0] and r["shape"] == "rectangular"
+        assert r["wave_condition"] == "single_flap" and r["dp_m"] == 0.02 and r["tanks_in_batch"] == 2
+        assert r["spacing_wavelengths"] == (0.5 if n == 2 else None)
+        assert not r["diverged"] and r["divergence"] is None and r["device"].startswith("cpu")
+        assert r["window_start_s"] == pytest.approx(0.1) and r["window_end_s"] == pytest.approx(0.9)  # one period
+        powers = [r[f"power_{f}_w"] for f in range(n)]
+        assert all(math.isfinite(p) and p >= 0 for p in powers) and r["power_total_w"] == pytest.approx(sum(powers))
+        assert r["capture_factor_total"] == pytest.approx(r["power_total_w"] / r["incident_energy_flux_w_m"])
+        assert 0 <= r["capture_factor_total"] <= 0.5 and all(r[f"angle_amplitude_{f}_rad"] >= 0 for f in range(n))
+        assert all(r[f"{c}_1{u}"] is None for c, u in (("power", "_w"), ("capture_factor", ""), ("angle_amplitude", "_rad"))
+                   if n == 1)
+    assert got[2]["particles_per_tank"] > got[0]["particles_per_tank"]  # the second flap
+
+
+def test_a_different_set_is_another_sweep():
+    grid = Path(GRID)
+    h = lambda sets, dt: sweep.grid_hash(sweep.load_cases(grid, sets), dt)  # noqa: E731
+    assert h([], 0.1) == h([], 0.1) and len({h([], 0.1), h(["sph.cfl=0.19"], 0.1), h([], 0.05)}) == 3
+
+
+@pytest.mark.parametrize("config, overrides", [
+    ("configs/paper/wc4.yaml", ["flaps.count=1"]),  # the last 5 periods: 11.54-20.54 s
+    ("configs/paper/wc1.yaml", ["flaps.count=2", "flaps.spacing_wavelengths=1.35"]),
+    ("configs/tiny/single_flap.yaml", []),  # a run shorter than the arrival: the last 2 periods
+])
+def test_window_is_owsc_runs(config, overrides):
+    """The sweep's samples (from w on, every control interval) give the window owsc run's summary
+    (flap_power_summary, samples from t = 0) gives for the same config."""
+    cfg = load_config(config, overrides)
+    _, scene = resolve_wave_scene(cfg)
+    end, n = cfg.run.duration_s, cfg.flaps.count
+
+    def window(t):
+        energy = np.repeat((t ** 2)[:, None], n, axis=1)
+        return np.sin(t)[:, None].repeat(n, axis=1), energy, np.ones((len(t), n))
+
+    t_run = np.append(np.arange(0, end, cfg.run.output_interval_s), end)
+    ran = flap_power_summary(t_run, *window(t_run), scene)["power_window_s"]
+    dt, w, episode = sweep.episode_plan(cfg, 0.1)
+    t = w + np.arange(round(episode / dt) + 1) * dt
+    got = sweep.measure(t, *window(t), scene)["power_window_s"]
+    assert 0 < w <= 0.1 and t[-1] == pytest.approx(end) and got == pytest.approx(ran, abs=1e-9)
+    if config.endswith("wc4.yaml"):
+        assert got == pytest.approx([11.54, 20.54], abs=1e-9)
+
+
+def grid_file(tmp_path, axes: str) -> str:
+    path = tmp_path / "grid.yaml"
+    path.write_text(f"base: configs/tiny/single_flap.yaml\naxes:\n{axes}\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("make_args, cause", [
+    (lambda p: [grid_file(p, "  flaps.bogus: [1, 2]")], "'flaps.bogus': unknown key"),
+    (lambda p: [grid_file(p, "  pto.damping: [-1.0, 2.0]")], "'pto.damping': dampings must be >= 0"),
+    (lambda p: [str(p / "missing.yaml")], "no such file"),
+    (lambda p: [GRID, "--only", "single_*", "--only", "triple_*"], "'triple_*' matches no case"),
+    (lambda p: [GRID, "--set", "sph.bogus=1"], "'sph.bogus': unknown key"),
+    (lambda p: [GRID, "--set", "run.duration_s=0.5"], "leaves no whole wave period"),
+    (lambda p: [GRID, "--max-tanks", "0"], "--max-tanks"),
+])
+def test_bad_input_exits_2_naming_the_cause(tmp_path, capsys, make_args, cause):
+    with pytest.raises(SystemExit) as e:
+        sweep.main([*make_args(tmp_path), "--device", "cpu", "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and "owsc sweep: error:" in err and cause in err
+    assert not (tmp_path / "out").exists()  # bad input leaves no folder
+
+
+@pytest.mark.parametrize("content, cause", [
+    ({"sweep.json": json.dumps({"grid": "other.yaml", "grid_hash": "0123456789abcdef"})}, "holds a sweep of another grid"),
+    ({"notes.txt": "x"}, "not a sweep folder"),
+])
+def test_refuses_a_folder_of_another_sweep(tmp_path, capsys, content, cause):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name, text in content.items():
+        (out / name).write_text(text)
+    with pytest.raises(SystemExit) as e:
+        sweep.main([GRID, "--device", "cpu", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and cause in err and str(out) in err
+    assert sorted(p.name for p in out.iterdir()) == sorted(content)  # untouched
+
+
+def test_diverged_tank_is_a_row_with_its_cause(tmp_path, cache):
+    """CFL 0.7 breaks the tiny scene at 0.05 s: after the warm-up of 0.02 s (control interval 0.04 s)
+    one tank diverges in the episode, the other survives; with CFL 3 the shared warm-up diverges."""
+    out = tmp_path / "sweep"
+    assert sweep.main(argv(out, cache, "--only", "single_*", "--set", "sph.cfl=0.7", "--control-interval-s", "0.04")) == 1
+    assert sweep.main(argv(tmp_path / "warm", cache, "--only", "single_*", "--set", "sph.cfl=3")) == 1
+    table = pq.read_table(out / "results.parquet").to_pylist() + rows(tmp_path / "warm")
+    diverged = [r for r in table if r["diverged"]]
+    assert len(diverged) == 3 and all("simulation diverged" in r["divergence"] for r in diverged)
+    powers = [k for k in table[0] if k.startswith(("power", "capture", "angle"))]
+    assert all(r[k] is None for r in diverged for k in powers)  # null, not NaN
+    healthy = [r for r in table if not r["diverged"]]
+    assert len(healthy) == 1 and math.isfinite(healthy[0]["power_0_w"]) and healthy[0]["divergence"] is None
+
+
+def test_a_batch_equals_its_tanks_alone(tmp_path, cache):
+    """Tanks are independent and the env does not depend on the batch: one case alone (a batch of one)
+    gives the same numbers, bit for bit on the CPU, as in the batch of its layout."""
+    assert sweep.main(argv(tmp_path / "both", cache, "--only", "single_*")) == 0
+    assert sweep.main(argv(tmp_path / "alone", cache, "--only", "single_damping-2")) == 0
+    both, (alone,) = rows(tmp_path / "both"), rows(tmp_path / "alone")
+    assert [r["tanks_in_batch"] for r in both] == [2, 2] and alone["tanks_in_batch"] == 1
+    same = [k for k in alone if k.startswith(("power", "capture", "angle", "window"))]
+    assert {k: both[1][k] for k in same} == {k: alone[k] for k in same}
+    assert both[0]["power_0_w"] != both[1]["power_0_w"]  # and the two dampings differ
+
+
+def test_power_is_owsc_runs(tmp_path, cache):
+    """With the waves at the flap (the tiny scene's own 2 s run), the sweep's tank at damping 2 (the shared
+    warm-up at the layout's 0.5) absorbs what ``owsc run`` of that case does over the same window: the
+    two differ only in where their time steps land (a sample every 0.02 s, a control step every 0.1 s);
+    +0.19 % when written."""
+    from solver.cli import main as solver_main
+
+    assert sweep.main(argv(tmp_path / "sweep", cache, "--only", "single_damping-2", "--set", "run.duration_s=2")) == 0
+    (row,) = rows(tmp_path / "sweep")
+    assert solver_main(["run", GRID.replace("grid", "single_flap"), "--set", "pto.damping=2", "--device", "cpu",
+                        "--out", str(tmp_path / "run"), "--no-progress"]) == 0
+    run = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert [row["window_start_s"], row["window_end_s"]] == pytest.approx(run["power_window_s"], abs=1e-9)
+    assert row["power_0_w"] == pytest.approx(run["mean_power_w"][0], rel=0.01)
+    assert row["capture_factor_total"] == pytest.approx(run["capture_factor"], rel=0.01)
+    assert row["angle_amplitude_0_rad"] == pytest.approx(run["theta_amplitude_rad"][0], rel=0.02)

@@ -1,7 +1,8 @@
 """The ``owsc`` command: the solver's commands and those that run policies through the env.
 
-``owsc run | grid | bench | config-table`` are the solver's (solver.cli, which knows nothing of the
-env); ``owsc evaluate | train | search | compare | sweep`` are the agents' (agents.evaluate, .train, .search, .compare, .sweep). Only the chosen command's module is imported,
+``owsc run | grid | bench | calibrate | config-table`` are the solver's (solver.cli, which knows nothing of the
+env); ``owsc evaluate | train | search | compare | sweep | plot-sweep`` are the agents' (agents.evaluate, .train, .search,
+.compare, .sweep, .plot_sweep). Only the chosen command's module is imported,
 so ``owsc run`` loads no Gymnasium.
 """
 
@@ -10,7 +11,7 @@ from __future__ import annotations
 import sys
 
 AGENT_COMMANDS = {"evaluate": "agents.evaluate", "train": "agents.train", "search": "agents.search",
-                  "compare": "agents.compare", "sweep": "agents.sweep"}
+                  "compare": "agents.compare", "sweep": "agents.sweep", "plot-sweep": "agents.plot_sweep"}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,7 +28,8 @@ def main(argv: list[str] | None = None) -> int:
               "owsc train CONFIG --algo ppo|sac ...: an SB3 agent on a batch of tanks (owsc train -h)\n"
               "owsc search CONFIG --controller constant|switched ...: the best damping, one batched episode (owsc search -h)\n"
               "owsc compare CONFIG --policy SPEC ...: several policies on identical starts, gains and charts (owsc compare -h)\n"
-              "owsc sweep GRID [--only PATTERN ...] ...: a case grid through the env, batched by layout, one table (owsc sweep -h)\n")
+              "owsc sweep GRID [--only PATTERN ...] ...: a case grid through the env, batched by layout, one table (owsc sweep -h)\n"
+              "owsc plot-sweep TABLE [--compare TABLE2] ...: the paper's figures from a sweep table (owsc plot-sweep -h)\n")
     return solver_main(argv)
 
 

@@ -1,7 +1,7 @@
 """``owsc sweep``: the cases of a grid file run through the env, those that differ only in their PTO damping
 as the tanks of one OWSCVectorEnv, into one table.
 
-    owsc sweep GRID [--only PATTERN ...] [--out DIR] [--device cpu|cuda] [--max-tanks N]
+    owsc sweep GRID [--only PATTERN ...] [--out DIR] [--device cpu|cuda] [--max-tanks N] [--calibrate]
                [--control-interval-s S] [--set K=V ...] [--cache-dir DIR] [--no-progress]
 
 Cases: the runs of GRID (solver.running.grid.expand_grid), with ``--set`` on top of each; ``--only`` keeps
@@ -26,6 +26,13 @@ interval is S shortened to a whole fraction of T, so that the window's ends are 
 counter. A run that leaves no whole period after w is refused; where owsc run's window would begin
 before w (runs shorter than 2 T + w), it begins at w.
 
+Calibration (``--calibrate``): before a layout's first batch, solver.running.calibration runs its
+tank without flaps and scales the paddle's design height until the wave at the structure position
+(where the first flap stands) is within 2 % of the target, in at most 3 runs, cached per wave, dp and
+tank; every case of the layout then runs with that ``waves.generation_height_scale``. The rows carry
+``calibration_factor`` and ``incident_height_measured_m`` (null without --calibrate); the capture
+factors stay against the target wave, which the measured one then matches to 2 % (to 4 % in power).
+
 Output, in DIR (default runs/sweep/<grid stem>): ``results.parquet`` and ``results.csv`` (the same rows,
 in grid order), one row per case: ``case``, ``layout``, ``shape``, ``wave_condition`` (the config file's
 name, e.g. wc4), ``flaps``, ``spacing_wavelengths`` (null for one flap), ``damping`` (N m s/rad per m),
@@ -39,7 +46,7 @@ the window), ``window_start_s``, ``window_end_s``, ``dp_m``, ``particles_per_tan
 the shared warm-up diverged, before the env was made). Per-flap columns go up to the grid's
 largest flap count; they are null where a case has fewer flaps, and every power, capture factor and
 amplitude of a diverged case is null (never NaN). ``sweep.json``: the grid, a hash of its expanded
-cases (names and overrides) with ``--set`` and ``--control-interval-s``, the commands.
+cases (names and overrides) with ``--set``, ``--control-interval-s`` and ``--calibrate``, the commands.
 
 Resumable: the table is rewritten whole (temporary file + rename) after each batch, so a killed sweep
 leaves the last complete table; run the same command again and the cases in the table are skipped. A
@@ -104,10 +111,12 @@ def load_cases(grid: Path, sets: list[str]) -> list[Case]:
     return cases
 
 
-def grid_hash(cases: list[Case], control_interval_s: float) -> str:
-    """Hash of every case's name, config file and overrides (the grid's and --set's) and the control interval."""
+def grid_hash(cases: list[Case], control_interval_s: float, calibrate: bool = False) -> str:
+    """Hash of every case's name, config file and overrides (the grid's and --set's), the control interval
+    and whether the waves are calibrated."""
     runs = [[c.name, c.config_path, c.overrides] for c in cases]
-    text = json.dumps({"runs": runs, "control_interval_s": control_interval_s}, sort_keys=True)
+    extra = {"calibrate": True} if calibrate else {}  # absent when off: the hash of an uncalibrated sweep stays
+    text = json.dumps({"runs": runs, "control_interval_s": control_interval_s, **extra}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -154,6 +163,7 @@ def schema(max_flaps: int):
         + [(f"capture_factor_{f}", f64) for f in per_flap] + [(f"angle_amplitude_{f}_rad", f64) for f in per_flap]
         + [("window_start_s", f64), ("window_end_s", f64), ("incident_energy_flux_w_m", f64), ("dp_m", f64),
            ("particles_per_tank", pa.int64()), ("tanks_in_batch", pa.int64()), ("wall_time_per_tank_s", f64),
+           ("calibration_factor", f64), ("incident_height_measured_m", f64),
            ("device", pa.string()), ("diverged", pa.bool_()), ("divergence", pa.string())])
 
 
@@ -178,8 +188,10 @@ def read_rows(out: Path) -> list[dict]:
     return pq.read_table(out / TABLE).to_pylist() if (out / TABLE).is_file() else []
 
 
-def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, device, cache_dir) -> list[dict]:
-    """The rows of ``batch`` (cases of ``group``, one layout) as the tanks of one OWSCVectorEnv."""
+def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, device, cache_dir,
+              calibration=None) -> list[dict]:
+    """The rows of ``batch`` (cases of ``group``, one layout) as the tanks of one OWSCVectorEnv; with
+    ``calibration`` (solver.running.calibration.Calibration of the layout) its paddle scale."""
     from solver.config import parse_override
     from solver.errors import SimulationDiverged
 
@@ -191,6 +203,8 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     dampings = [c.damping for c in group]
     lo, hi = min(dampings), max(dampings)
     overrides = [o for o in first.overrides if parse_override(o)[0] != "pto.damping"] + [f"pto.damping={lo!r}"]
+    if calibration is not None:
+        overrides.append(f"waves.generation_height_scale={calibration.factor!r}")
     spec = {"config": first.config_path, "overrides": overrides,
             "args": {"control_interval_s": dt, "episode_s": episode, "warmup_s": warmup, "warm_phases": 1,
                      "nu_min": lo, "nu_max": hi if hi > lo else lo + 1.0, "damping_map": "linear"}}
@@ -205,12 +219,11 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     rows = []
     for i, c in enumerate(batch):
         f = c.cfg.flaps
-        row = {"case": c.name, "layout": c.layout, "shape": f.shape, "wave_condition": Path(c.config_path).stem,
-               "flaps": f.count, "spacing_wavelengths": f.spacing_wavelengths if f.count > 1 and f.x_m is None else None,
-               "damping": c.damping, "dp_m": sim.config.sph.dp if sim else None,
+        row = {**failed_row(c, failure), "dp_m": sim.config.sph.dp if sim else None,
                "particles_per_tank": sim.model.n_per_tank if sim else None, "tanks_in_batch": len(batch),
                "wall_time_per_tank_s": wall / len(batch), "device": sim.device_name if sim else None,
-               "diverged": True, "divergence": failure}
+               "calibration_factor": calibration.factor if calibration else None,
+               "incident_height_measured_m": calibration.measured_height_m if calibration else None}
         if sim is not None:
             ep, scene = scores.episode, venv.tanks.scene
             s = measure(warmup + ep.t_s, ep.angle_rad[:, i], ep.energy_j[:, i], ep.damping[:, i], scene)
@@ -233,6 +246,14 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     return rows
 
 
+def failed_row(case: Case, cause: str) -> dict:
+    """The row of a case that could not run (its powers null, ``diverged`` true with the cause)."""
+    f = case.cfg.flaps
+    return {"case": case.name, "layout": case.layout, "shape": f.shape, "wave_condition": Path(case.config_path).stem,
+            "flaps": f.count, "spacing_wavelengths": f.spacing_wavelengths if f.count > 1 and f.x_m is None else None,
+            "damping": case.damping, "diverged": True, "divergence": cause}
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="owsc sweep", description=__doc__.split("\n\n")[0])
     p.add_argument("grid", help="grid YAML file (e.g. configs/paper/grid.yaml, configs/tiny/grid.yaml)")
@@ -245,7 +266,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="control interval (s, default 0.1; shortened to a whole fraction of the wave period)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="config override for every case, as for owsc run")
-    p.add_argument("--cache-dir", default=None, help="warm-start cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
+    p.add_argument("--calibrate", action="store_true",
+                   help="scale each layout's paddle so the empty tank's wave at the structure is within 2 %% of the target "
+                        "(solver.running.calibration; cached per wave, dp and tank)")
+    p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -262,7 +286,8 @@ def _open_out(out: Path, meta: dict, parser) -> None:
         except (OSError, ValueError):
             parser.error(f"argument --out: {out} is not empty and holds no {META}: not a sweep folder")
         if old.get("grid_hash") != meta["grid_hash"]:
-            parser.error(f"argument --out: {out} holds a sweep of another grid, --set or --control-interval-s "
+            parser.error(f"argument --out: {out} holds a sweep of another grid, --set, --control-interval-s or "
+                         "--calibrate "
                          f"({old.get('grid')}, hash {old.get('grid_hash')}; this sweep's is {meta['grid_hash']}); "
                          "choose another folder")
         meta = {**old, "resumes": old.get("resumes", []) + [meta["command"]]}
@@ -296,11 +321,16 @@ def main(argv: list[str] | None = None) -> int:
             try:
                 episode_plan(g[0].cfg, args.control_interval_s)
                 check_scene(g[0].cfg)
+                if args.calibrate:
+                    from solver.running.calibration import empty_tank_config
+
+                    empty_tank_config(g[0].cfg)  # a wave that cannot be calibrated: refused before any run
             except ValueError as e:  # solver.ConfigError too: a layout that cannot be built
                 parser.error(f"case {g[0].name}: {e}")
     out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
     command = "owsc sweep " + shlex.join(argv)
-    _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s),
+    _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s, args.calibrate),
+                    "calibrate": args.calibrate,
                     "command": command, "set": args.overrides, "control_interval_s": args.control_interval_s,
                     "cases": len(cases),
                     "window": "owsc run's power window of each case, each tank at its damping from the first "
@@ -321,9 +351,26 @@ def main(argv: list[str] | None = None) -> int:
     ran = 0
     for g in groups:
         todo = [c for c in g if c.name in chosen and c.name not in rows]
+        calibration = None
+        if todo and args.calibrate:
+            from solver.running.calibration import CalibrationFailed, calibrate
+
+            try:
+                calibration = calibrate(g[0].cfg, args.device, args.cache_dir, log=lambda m: print(f"{g[0].layout}: {m}"))
+            except CalibrationFailed as e:  # the layout's cases are rows that say so, and the sweep goes on
+                for c in todo:
+                    rows[c.name] = failed_row(c, f"wave calibration failed: {e}")
+                write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
+                if bar is not None:
+                    bar.update(len(todo))
+                continue
+            if not calibration.converged:
+                print(f"warning: {g[0].name}'s wave calibrated to {100 * calibration.error:+.1f} % of its target "
+                      f"(not within 2 % after {len(calibration.iterations)} runs); its rows carry the best factor",
+                      file=sys.stderr)
         for k in range(0, len(todo), args.max_tanks):
             batch = todo[k:k + args.max_tanks]
-            for r in run_batch(batch, g, args.control_interval_s, args.device, args.cache_dir):
+            for r in run_batch(batch, g, args.control_interval_s, args.device, args.cache_dir, calibration):
                 rows[r["case"]] = r
             write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
             ran += len(batch)

@@ -15,6 +15,7 @@ from solver import load_config
 from solver.core.simulator import PTO_DAMPING_MAX, Simulator
 from solver.scene.build import build_scene
 from solver.flume.gauges import WaveGauges
+from solver.running.output import default_cache_dir
 
 from . import warm_start
 from .action import DampingMap, check_action
@@ -80,7 +81,7 @@ class TankBatch:
                 return self.sim  # still at t = 0: warm it up here rather than build a second one
             return Simulator(build_scene(load_flap_config(config, overrides, 1)), device=str(dev))
 
-        cache = Path(cache_dir) if cache_dir is not None else warm_start.default_cache_dir()
+        cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
         self.warm = warm_start.load_or_make(self.sim.config, "cuda" if dev.is_cuda else "cpu", int(warm_phases),
                                             self.warmup_s, cache, one_tank_simulator)
         self._snapshots = [self.sim.tank_snapshot_from_numpy(s) for s in self.warm.snapshots]  # on the device

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+
 
 FORMAT = "owsc_env.warm_start/2"  # bump when the snapshot layout changes
 _MEMORY: dict[str, "WarmStart"] = {}
@@ -41,10 +41,6 @@ def clean_window_s(scene, warm_time_s: float) -> float:
 def phase_times_s(scene, warm_time_s: float, phases: int) -> np.ndarray:
     """The snapshot instants: ``phases`` evenly spaced over the wave period from the warm-up time (s)."""
     return warm_time_s + np.arange(phases) * scene.period_s / phases
-
-
-def default_cache_dir() -> Path:
-    return Path(os.environ.get("OWSC_CACHE") or Path.home() / ".cache" / "owsc_env")
 
 
 def cache_key(resolved_config, device_kind: str, phases: int, warm_time_s: float) -> str:

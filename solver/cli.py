@@ -1,4 +1,5 @@
-"""The ``owsc`` command: ``owsc run CONFIG``, ``owsc grid GRID``, ``owsc bench``, ``owsc config-table``.
+"""The ``owsc`` command: ``owsc run CONFIG``, ``owsc grid GRID``, ``owsc bench``, ``owsc calibrate CONFIG``,
+``owsc config-table``.
 
 Exit codes: 0 done, 1 the simulation diverged (its summary is still written), 2 bad input.
 """
@@ -166,6 +167,25 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_calibrate(args) -> int:
+    from .running.calibration import CalibrationFailed, calibrate, empty_tank_config
+
+    cfg = load_config(args.config, args.set)
+    empty_tank_config(cfg)  # a config that cannot be calibrated stops here, naming its field
+    for flag, value, ok in (("--tolerance", args.tolerance, 0 < args.tolerance < 0.5),
+                            ("--max-iterations", args.max_iterations, args.max_iterations >= 1)):
+        if not ok:
+            raise ConfigError(flag, f"{value!r} is out of range (tolerance in (0, 0.5), at least 1 iteration)")
+    try:
+        result = calibrate(cfg, resolve_device(args.device), args.cache_dir, args.tolerance, args.max_iterations,
+                           log=lambda s: print(s, file=sys.stderr))
+    except CalibrationFailed as exc:
+        print(f"owsc calibrate: {exc}", file=sys.stderr)
+        return 1
+    print(json.dumps({**result.to_dict(), "cached": result.cached}, indent=2))
+    return 0 if result.converged else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="owsc", description="2D SPH numerical wave tank")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -198,6 +218,15 @@ def main(argv: list[str] | None = None) -> int:
     bench.add_argument("--profile", action="store_true", help="also time each kernel (CUDA)")
     bench.add_argument("--out", default=None, help="write the results as JSON here")
     bench.set_defaults(func=cmd_bench)
+
+    cal = sub.add_parser("calibrate", help="scale the paddle until the empty tank's wave at the structure is the target")
+    cal.add_argument("config", help="a waves config (its flaps are taken out for the calibration runs)")
+    cal.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override (repeatable)")
+    cal.add_argument("--device", default=None, help="cpu or cuda (default: cuda when present, else cpu)")
+    cal.add_argument("--tolerance", type=float, default=0.02, help="relative height error to reach (default 0.02)")
+    cal.add_argument("--max-iterations", type=int, default=3, help="runs at most (default 3)")
+    cal.add_argument("--cache-dir", default=None, help="where calibrations are kept (default $OWSC_CACHE or ~/.cache/owsc_env)")
+    cal.set_defaults(func=cmd_calibrate)
 
     table = sub.add_parser("config-table", help="print the reference table of config keys (Markdown)")
     table.set_defaults(func=lambda a: print(reference_table()) or 0)

@@ -88,6 +88,7 @@ class WavesConfig:
     seed: int = spec(0, "-", "JONSWAP: seed of the random phases (same seed, same sea)", ge=0)
     order: int = spec(2, "-", "generation order: 1 linear, 2 second-order (Schaffer 1996, piston or flap; regular waves)", ge=1, le=2)
     second_order_scale: float = spec(1.0, "-", "multiplies the 2 omega paddle correction of order 2 (1 = theory; see benchmarks/RESULTS.md)", ge=0, le=3)
+    generation_height_scale: float = spec(1.0, "-", "the paddle is designed for this times waves.height_m (first and second order together); `owsc calibrate` sets it so that the height measured at the structure position in the empty tank is the target", gt=0, le=3)
     paddle: Literal["flap", "piston"] = spec("flap", "-", "wavemaker at the left wall: flap hinged at the bed, or piston")
     ramp_periods: float = spec(2.0, "periods", "smooth start of the paddle motion", ge=0)
     sizing: Literal["sized", "experiment", "fixed"] = spec(
@@ -128,6 +129,14 @@ class FlapsConfig:
 
 
 @dataclass
+class StandingWaveConfig:
+    """The closed-tank standing wave of ``case: standing_wave`` (the whole tank filled to tank.water_depth_m)."""
+
+    mode: int = spec(1, "-", "half wavelengths across the tank (k = mode pi / tank.length_m)", ge=1, le=8)
+    amplitude_m: float = spec(0.005, "m", "amplitude a of eta = a cos(k x) sin(omega t); keep k a small (linear theory)", gt=0)
+
+
+@dataclass
 class PtoConfig:
     damping: list[float] = spec([20.0], "N m s/rad per m", "linear PTO damping nu of each flap (one value applies to all)")
 
@@ -161,14 +170,16 @@ class RunConfig:
 
 @dataclass
 class Config:
-    case: Literal["hydrostatic", "dam_break", "waves", "free_decay"] = spec(
-        "hydrostatic", "-", "scene and its diagnostics (free_decay: still water, kicked flaps at flaps.x_m)")
+    case: Literal["hydrostatic", "dam_break", "waves", "free_decay", "standing_wave"] = spec(
+        "hydrostatic", "-", "scene and its diagnostics (free_decay: still water, kicked flaps at flaps.x_m; "
+        "standing_wave: a closed tank started from a linear standing wave's velocity field)")
     tank: TankConfig = field(default_factory=TankConfig)
     sph: SphConfig = field(default_factory=SphConfig)
     paddle: PaddleConfig = field(default_factory=PaddleConfig)
     waves: WavesConfig = field(default_factory=WavesConfig)
     flaps: FlapsConfig = field(default_factory=FlapsConfig)
     pto: PtoConfig = field(default_factory=PtoConfig)
+    standing_wave: StandingWaveConfig = field(default_factory=StandingWaveConfig)
     checks: ChecksConfig = field(default_factory=ChecksConfig)
     settling: SettlingConfig = field(default_factory=SettlingConfig)
     run: RunConfig = field(default_factory=RunConfig)
@@ -205,6 +216,12 @@ class Config:
             raise clash("settling.duration_s", "run.duration_s", f"settling.duration_s={self.settling.duration_s} s "
                                                                  f"leaves nothing of run.duration_s={r.duration_s} s")
         f = self.flaps
+        if self.case == "standing_wave":
+            if self.paddle.kind != "none":
+                raise ConfigError("paddle.kind", "case standing_wave is a closed tank: set paddle.kind=none")
+            if self.tank.water_length_m is not None or f.count:
+                raise ConfigError("tank.water_length_m" if self.tank.water_length_m is not None else "flaps.count",
+                                  "case standing_wave fills the whole tank and has no flaps")
         if self.case == "free_decay" and (f.count == 0 or f.x_m is None):
             raise ConfigError("flaps.x_m", "case free_decay needs flaps.count >= 1 and their positions flaps.x_m")
         if f.count and f.x_m is None and self.case != "waves":

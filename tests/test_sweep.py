@@ -71,7 +71,8 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
                                    "power_total_w"] + per_flap("power_{}_w") + ["capture_factor_total"]
                                   + per_flap("capture_factor_{}") + per_flap("angle_amplitude_{}_rad")
                                   + ["window_start_s", "window_end_s", "incident_energy_flux_w_m", "dp_m",
-                                     "particles_per_tank", "tanks_in_batch", "wall_time_per_tank_s", "device",
+                                     "particles_per_tank", "tanks_in_batch", "wall_time_per_tank_s", "calibration_factor",
+                                     "incident_height_measured_m", "device",
                                      "diverged", "divergence"])
     types = {f.name: f.type for f in table.schema}
     assert all(types[c] == pa.string() for c in ("case", "layout", "shape", "wave_condition", "device", "divergence"))
@@ -208,3 +209,42 @@ def test_power_is_owsc_runs(tmp_path, cache):
     assert row["power_0_w"] == pytest.approx(run["mean_power_w"][0], rel=0.01)
     assert row["capture_factor_total"] == pytest.approx(run["capture_factor"], rel=0.01)
     assert row["angle_amplitude_0_rad"] == pytest.approx(run["theta_amplitude_rad"][0], rel=0.02)
+
+
+def test_calibrated_sweep_designs_the_paddle_for_the_factor(tmp_path, cache, monkeypatch):
+    """--calibrate: each layout's factor (here a stand-in for solver.running.calibration.calibrate) goes
+    into the env's paddle and into the rows, and sweep.json says the sweep is calibrated."""
+    from solver.running import calibration as cal
+
+    seen = []
+
+    def fake_calibrate(cfg, device, cache_dir, log=print):
+        seen.append(cfg.flaps.count)
+        return cal.Calibration(factor=1.25, target_height_m=cfg.waves.height_m, measured_height_m=cfg.waves.height_m,
+                               converged=True, iterations=[], key="k")
+
+    import agents.env_args as env_args
+
+    made, original = [], env_args.make_vector_env
+
+    def spy_make(spec, n, device, cache_dir):
+        made.append(spec["overrides"])
+        return original(spec, n, device, cache_dir)
+
+    monkeypatch.setattr(env_args, "make_vector_env", spy_make)
+    monkeypatch.setattr(cal, "calibrate", fake_calibrate)
+    monkeypatch.setattr(cal, "empty_tank_config", lambda cfg: cfg)  # the tiny grid's 0.9 s runs hold no measurement
+    out = tmp_path / "calibrated"
+    assert sweep.main(argv(out, cache, "--only", "single_*", "--calibrate")) == 0
+    assert seen == [1] and all("waves.generation_height_scale=1.25" in o for o in made)
+    table = rows(out)
+    assert [r["calibration_factor"] for r in table] == [1.25, 1.25]
+    assert all(r["incident_height_measured_m"] == pytest.approx(0.04) for r in table)
+    assert json.loads((out / "sweep.json").read_text())["calibrate"] is True
+
+
+def test_calibrated_sweep_of_runs_too_short_is_refused_before_any_run(tmp_path, cache, capsys):
+    out = tmp_path / "short"
+    with pytest.raises(SystemExit) as exc:
+        sweep.main(argv(out, cache, "--calibrate"))
+    assert exc.value.code == 2 and "run.duration_s" in capsys.readouterr().err and not out.exists()

@@ -8,7 +8,9 @@ imports them, nothing below does.
 """
 
 from .free_decay import FreeDecay
+from .standing_wave import StandingWave
 from .validation import DamBreak, Hydrostatic
 from .waves import Waves
 
-CASES = {"hydrostatic": Hydrostatic, "dam_break": DamBreak, "waves": Waves, "free_decay": FreeDecay}
+CASES = {"hydrostatic": Hydrostatic, "dam_break": DamBreak, "waves": Waves, "free_decay": FreeDecay,
+         "standing_wave": StandingWave}

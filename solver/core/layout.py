@@ -52,6 +52,7 @@ class TankLayout:
     water_depth_m: float  # depth as laid out (whole particle rows)
     water_length_m: float
     start_pos: np.ndarray | None = None  # (n, 2) positions at t = 0 where bodies start turned; None = pos
+    start_vel: np.ndarray | None = None  # (n, 2) velocities at t = 0 (m/s); None = at rest
 
 
 def hydrostatic_density(depth_below_surface_m: np.ndarray, cfg: Config) -> np.ndarray:

@@ -73,7 +73,8 @@ PARTICLE_FIELDS = ("pos", "vel", "rho", "pos0", "vel0", "rho0", "pid", "kind", "
 
 @dataclass
 class ParticleArrays:
-    """Per-slot particle data in cell-sorted order (``*0``: start-of-step or previous-step values)."""
+    """Per-slot particle data in cell-sorted order. ``*0``: the symplectic predictor's start-of-step values
+    (in the workspace buffer; the State's are not kept up to date) or Verlet's previous-step values."""
 
     pos: wp.array
     vel: wp.array
@@ -194,7 +195,7 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
                                        "use fewer tanks or a larger sph.dp")
     if n_tanks * ncx * ncz >= 2**31 - 1:
         raise ConfigError("run.tanks", f"{n_tanks} tanks of {ncx} x {ncz} cells do not fit the 32-bit cell keys; "
-                                       "use fewer tanks or a larger sph.dp")
+                                       "use fewer tanks, a larger sph.dp or a smaller run.cells_per_support")
     params = make_params(cfg, ncx, ncz)
 
     world = np.repeat(np.arange(n_tanks, dtype=np.int32), npt)
@@ -267,10 +268,11 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
     n = model.n
     if lay.start_pos is not None:  # bodies start turned: particles where they are, ref_pos stays the body frame
         pos = np.tile(lay.start_pos, (n_tanks, 1))
+    vel = np.zeros((n, 2), np.float32) if lay.start_vel is None else np.tile(lay.start_vel, (n_tanks, 1)).astype(np.float32)
     particles = ParticleArrays(
-        pos=wp.array(pos, wp.vec2d, device=dev), vel=wp.zeros(n, wp.vec2, device=dev),
+        pos=wp.array(pos, wp.vec2d, device=dev), vel=wp.array(vel, wp.vec2, device=dev),
         rho=wp.array(rho, float, device=dev), pos0=wp.array(pos, wp.vec2d, device=dev),
-        vel0=wp.zeros(n, wp.vec2, device=dev), rho0=wp.array(rho, float, device=dev),
+        vel0=wp.array(vel, wp.vec2, device=dev), rho0=wp.array(rho, float, device=dev),
         pid=wp.array(np.arange(n, dtype=np.int32), wp.int32, device=dev), kind=wp.array(kind, wp.int32, device=dev),
         mass=wp.array(rho * cfg.sph.dp**2, float, device=dev))
     angle_start = pad(per_body("start_angle_rad", np.float64))

@@ -4,7 +4,7 @@ Phases (function: kernel):
 
 1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also clears the cell
                        ranges), radix sort, gather_state
-                       (which also writes each slot's EOS values: p / rho^2, c, V), find_cell_ranges.
+                       (which also writes each slot's EOS record: p / rho^2, c, V, rho), find_cell_ranges.
                        Also the first check: a particle outside its tank's grid.
 2. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
                        delta-SPH only).
@@ -25,9 +25,10 @@ and the corrector's force pass both work; the corrector writes the step's result
 State's buffer slot for slot, so after a whole step the data is where it started (a captured CUDA
 graph keeps valid pointers) and in the order of the step's cell lists. The corrector's stage reuses
 the cell lists and the density-diffusion gradient of t^n: between the stages a particle moves by
-|v| dt / 2 < 0.01 h (dt < 0.2 h / c0 and |v| < c0 / 10), so a pair the lists miss is one with
-q > 1.99, where the Wendland kernel's gradient is below 1e-6 of its peak; the gradient term is a
-correction of the diffusion, which itself changes density by far less than 1 % over dt / 2.
+|v| dt / 2 < 0.01 h (dt < CFL h / c0 with CFL 0.2, and |v| < c0 / 10), so a pair the lists miss is
+one with q > 1.98, where the Wendland kernel's gradient is about 1e-5 of its peak (at CFL 0.6,
+q > 1.94 and 2.5e-4); the gradient term is a correction of the diffusion, which itself changes
+density by far less than 1 % over dt / 2.
 DualSPHysics' symplectic step re-sorts and recomputes before its corrector.
 """
 
@@ -201,12 +202,19 @@ def advance_clock(model: Model, state: State):
 
 
 # ---------------------------------------------------------------- the steps
+def rates(model: Model, state: State, ws: Workspace, src: ParticleArrays, dst: ParticleArrays,
+          with_shift_terms: bool, with_previous: bool = False):
+    """Phases 1-3 at the start of a step: sort src into dst, the density gradient and the forces on dst
+    (with the time-step reductions)."""
+    sort_particles(model, src, dst, ws, state, with_previous=with_previous)
+    density_gradient(model, dst, ws)
+    forces(model, dst, ws, with_shift_terms=with_shift_terms, reduce_dt=True)
+
+
 def step_symplectic(model: Model, state: State, control: Control, ws: Workspace):
     a, b = state.particles, ws.alt
     # Predictor: sort into b, rates at t^n, time step from them, half step to t^n+1/2.
-    sort_particles(model, a, b, ws, state)
-    density_gradient(model, b, ws)
-    forces(model, b, ws, with_shift_terms=False, reduce_dt=True)
+    rates(model, state, ws, a, b, with_shift_terms=False)
     time_step(model, state, ws, b)
     bodies(model, state, control, ws, b, 0.5, kb.STAGE_PREDICT)
     predictor(model, state, ws, b)
@@ -221,9 +229,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
 def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
     a, b = state.particles, ws.alt
     # Forces at t^n, time step, leapfrog (or Euler) update in the sorted buffer, copied back.
-    sort_particles(model, a, b, ws, state, with_previous=True)
-    density_gradient(model, b, ws)
-    forces(model, b, ws, with_shift_terms=True, reduce_dt=True)
+    rates(model, state, ws, a, b, with_shift_terms=True, with_previous=True)
     time_step(model, state, ws, b)
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_EULER)
     verlet(model, state, ws, b)

@@ -139,10 +139,13 @@ def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
 
     omega = 2 * math.pi / T
     phases = None
+    # The paddle is designed for H_gen; the calibration (solver.running.calibration) chooses the scale so
+    # that the wave arriving at the structure, after the flume's losses, has the target H.
+    H_gen = H * w.generation_height_scale
     if w.kind == "jonswap":
         if w.order != 1:
             raise ConfigError("waves.order", "JONSWAP seas are generated at first order; set waves.order=1")
-        a, omegas_arr, phases_arr = wt.jonswap_components(H, T, w.gamma, w.components, w.seed)
+        a, omegas_arr, phases_arr = wt.jonswap_components(H_gen, T, w.gamma, w.components, w.seed)
         kd_i = wt.wavenumber(2 * math.pi / omegas_arr, d, g) * d
         if w.paddle == "flap":
             amps = np.arctan(2 * a / wt.flap_height_to_stroke(kd_i) / (2 * d))
@@ -152,11 +155,12 @@ def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         amps, omegas, phases = ([float(v) for v in arr] for arr in (amps, omegas_arr, phases_arr))
         # The sea's flux is its components' sum, rho g a_i^2 / 2 c_g(omega_i) (half that of a regular
         # wave of height Hm0: E = rho g Hm0^2 / 16).
-        flux = float(np.sum(0.5 * cfg.sph.rho0_kg_m3 * g * a**2 * wt.group_velocity(2 * math.pi / omegas_arr, d, g)))
+        a_target = a / w.generation_height_scale  # the sea the flux is of: the target's
+        flux = float(np.sum(0.5 * cfg.sph.rho0_kg_m3 * g * a_target**2 * wt.group_velocity(2 * math.pi / omegas_arr, d, g)))
         generation = f"first-order JONSWAP ({w.components} components, gamma {w.gamma}, seed {w.seed}), {w.paddle}"
     elif w.order == 2:
         # Schaffer (1996) with 200 local modes: the 2 omega paddle motion that cancels the free wave.
-        second = second_order_stroke(H, T, d, w.paddle, g=g)
+        second = second_order_stroke(H_gen, T, d, w.paddle, g=g)
         x_amps, phases = second.sine_series()
         x_amps[1] *= w.second_order_scale
         omegas = [omega, 2 * omega]
@@ -167,14 +171,16 @@ def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
         generation = (f"second-order {w.paddle} (Schaffer 1996, 200 local modes; an uncorrected paddle "
                       f"would add a {second.free_wave_amplitude_uncorrected_m * 1000:.1f} mm free 2nd harmonic)")
     elif w.paddle == "flap":
-        stroke = H / float(wt.flap_height_to_stroke(kd))
+        stroke = H_gen / float(wt.flap_height_to_stroke(kd))
         amps, omegas = [math.atan(stroke / (2 * d))], [omega]
         generation = "first-order flap (Biesel transfer function), hinge at the bed"
     else:
-        stroke = H / float(wt.piston_height_to_stroke(kd))
+        stroke = H_gen / float(wt.piston_height_to_stroke(kd))
         amps, omegas = [stroke / 2], [omega]
         generation = "first-order piston (Biesel transfer function)"
 
+    if w.generation_height_scale != 1.0:
+        generation += f"; designed for {w.generation_height_scale:.4g} x the target height (calibrated)"
     warnings_list = list(validity.warnings) + notes
     height = max(cfg.tank.height_m, d + 3 * H)
     resolved = _replace(

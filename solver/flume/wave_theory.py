@@ -184,3 +184,19 @@ def jonswap_components(hs_m: float, tp_s: float, gamma: float, n: int, seed: int
     phases = np.random.default_rng(seed).uniform(0, 2 * np.pi, n)
     return amps, 2 * np.pi * f, phases
 
+
+
+def standing_wave(length_m: float, depth_m: float, mode: int, amplitude_m: float, g: float = GRAVITY_M_S2) -> dict:
+    """Linear standing wave of a closed tank [0, L] x [-d, 0]: eta = a cos(k x) sin(omega t), k = mode pi / L,
+    omega^2 = g k tanh(k d), phi = a omega / (k sinh kd) cosh(k (z + d)) cos(k x) cos(omega t).
+    Returns k (1/m), omega (rad/s), period (s) and ``velocity(x, z)`` at t = 0 (z from the bed, m/s):
+    u = -a omega cosh(k z) / sinh(k d) sin(k x), w = a omega sinh(k z) / sinh(k d) cos(k x)."""
+    k = mode * np.pi / length_m
+    omega = float(np.sqrt(g * k * np.tanh(k * depth_m)))
+    scale = amplitude_m * omega / np.sinh(k * depth_m)
+
+    def velocity(x, z_bed):
+        x, z_bed = np.asarray(x, float), np.asarray(z_bed, float)
+        return np.stack([-scale * np.cosh(k * z_bed) * np.sin(k * x), scale * np.sinh(k * z_bed) * np.cos(k * x)], axis=-1)
+
+    return {"wavenumber_rad_m": float(k), "omega_rad_s": omega, "period_s": 2 * np.pi / omega, "velocity": velocity}

@@ -35,6 +35,11 @@ def write_bytes(path: Path, data: bytes) -> None:
         raise
 
 
+def default_cache_dir() -> Path:
+    """Where warm starts and wave calibrations are kept: $OWSC_CACHE, else ~/.cache/owsc_env."""
+    return Path(os.environ.get("OWSC_CACHE") or Path.home() / ".cache" / "owsc_env")
+
+
 def _umask() -> int:
     mask = os.umask(0)  # the only way to read it is to set it
     os.umask(mask)

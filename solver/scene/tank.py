@@ -174,6 +174,15 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     under_water = (pos[:, 0] <= x0 + n_water_x * dp + layers * dp) & (pos[:, 1] <= depth)
     rho = np.where((kind == KIND_FLUID) | under_water, hydrostatic_density(depth_below, cfg), cfg.sph.rho0_kg_m3)
 
+    start_vel = None
+    if cfg.case == "standing_wave":  # the linear mode's velocity field at t = 0 (solver.flume.wave_theory)
+        from ..flume.wave_theory import standing_wave
+
+        sw = standing_wave(n_len * dp, depth, cfg.standing_wave.mode, cfg.standing_wave.amplitude_m, cfg.sph.gravity_m_s2)
+        start_vel = np.zeros_like(pos)
+        fl = kind == KIND_FLUID
+        start_vel[fl] = sw["velocity"](pos[fl, 0] - x0, pos[fl, 1])
+
     margin = (layers + 1) * dp + excursion
     two_h = kernel_support(dp, cfg.sph.coef_h)
     tol = cfg.checks.wall_tolerance_dp * dp
@@ -183,5 +192,5 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
         grid_hi=(x_end + margin + two_h, t.height_m),
         fluid_bounds=(x0 - excursion - tol, x_end + tol, -tol),
         damping=((x0 + wave_scene.damping_start_x_m, wave_scene.damping_length_m) if wave_scene is not None else (0.0, 0.0)),
-        water_depth_m=depth, water_length_m=n_water_x * dp, start_pos=start_pos,
+        water_depth_m=depth, water_length_m=n_water_x * dp, start_pos=start_pos, start_vel=start_vel,
     )

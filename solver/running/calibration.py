@@ -1,0 +1,172 @@
+"""Wave calibration: the paddle's design height scaled until the wave at the structure is the target.
+
+A flume loses part of its wave between the paddle and the structure (numerical dissipation, the
+paddle's transfer function at finite resolution), so a wave made for the target height H arrives
+short of it and every capture factor against H carries that error twice over in the power. The
+calibration runs the case's own tank *without its flaps* (same length, dp, paddle, duration; the
+gauge at the structure position, where the first flap stands) and scales
+``waves.generation_height_scale`` (first and second order together) by H / H_measured until the
+measured height is within ``tolerance`` of H, for at most ``max_iterations`` runs:
+
+    s_0 = 1, s_1 = H / H_0, then the secant through the last two runs,
+    s_{k+1} = s_k + (H - H_k) (s_k - s_{k-1}) / (H_k - H_{k-1})  (the ratio again where that slope is not positive),
+
+and keeps the run closest to H.
+
+The measured height is the first harmonic at the structure gauge over the whole periods after the
+wave's arrival (``wave_height_structure_m`` of the waves case; a JONSWAP sea: ``hm0_structure_m``).
+The result is cached as JSON under CACHE/calibration/<key>.json, the key a hash of the empty tank's
+resolved config without the scale, so every case of one wave condition, dp and tank shares it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..config import Config, FlapsConfig, PtoConfig, RunConfig
+from ..errors import ConfigError
+from ..flume.analysis import arrival_time_s
+from . import output
+
+FORMAT = "solver.calibration/1"
+SCALE_RANGE = (0.2, 3.0)  # waves.generation_height_scale's allowed values (the config caps it at 3)
+
+
+class CalibrationFailed(ValueError):
+    """A calibration run diverged (``diverged``) or left nothing to measure."""
+
+    def __init__(self, message: str, diverged: bool = False):
+        super().__init__(message)
+        self.diverged = diverged
+
+
+@dataclass
+class Calibration:
+    factor: float  # waves.generation_height_scale to use
+    target_height_m: float
+    measured_height_m: float  # at the structure position with that factor
+    converged: bool  # |measured / target - 1| <= tolerance
+    iterations: list[dict]  # each run: scale, measured height (m), error, wall time (s)
+    key: str
+    cached: bool = False
+
+    @property
+    def error(self) -> float:
+        return self.measured_height_m / self.target_height_m - 1
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d.pop("cached")
+        return d
+
+
+def empty_tank_config(cfg: Config) -> Config:
+    """The case's resolved tank without flaps: the tank length and dp fixed at the case's, the structure
+    gauge where the first flap stands (waves.structure_distance_wavelengths). Everything that does not
+    change the empty tank's wave (the flaps, the PTO, the run's output and batch knobs) is set to its
+    default, so every case of one wave, dp and tank shares the calibration. ConfigError where the
+    record cannot hold a measurement (run.duration_s too short) or the flaps are placed by x."""
+    from ..scene.build import resolve_wave_scene
+
+    if cfg.case != "waves":
+        raise ConfigError("case", f"wave calibration needs a 'waves' case, got {cfg.case!r}")
+    if cfg.flaps.count and cfg.flaps.x_m is not None:
+        raise ConfigError("flaps.x_m", "calibration measures at the structure position; give the flaps by "
+                                       "waves.structure_distance_wavelengths and flaps.spacing_wavelengths instead")
+    unscaled = dataclasses.replace(cfg, waves=dataclasses.replace(cfg.waves, generation_height_scale=1.0))
+    resolved, scene = resolve_wave_scene(unscaled)
+    empty = dataclasses.replace(
+        resolved, flaps=FlapsConfig(), pto=PtoConfig(),
+        waves=dataclasses.replace(resolved.waves, sizing="fixed", height_over_dp=None, gauges_x_m=None),
+        sph=dataclasses.replace(resolved.sph, dp=scene.dp_m),
+        tank=dataclasses.replace(resolved.tank, length_m=scene.tank_length_m),
+        run=RunConfig(duration_s=resolved.run.duration_s, output_interval_s=resolved.run.output_interval_s,
+                      progress=False, checkpoint_every_s=0.0),
+    ).validate()
+    _, empty_scene = resolve_wave_scene(empty)
+    periods = 10 if empty.waves.kind == "jonswap" else 2
+    need = arrival_time_s(empty_scene, empty_scene.structure_x_m) + periods * empty_scene.period_s
+    if empty.run.duration_s < need:
+        raise ConfigError("run.duration_s", f"{empty.run.duration_s:g} s leaves no {periods} whole periods at the "
+                                            f"structure after the wave's arrival: the calibration needs at least {need:.3g} s")
+    return empty
+
+
+def cache_key(empty: Config) -> str:
+    text = json.dumps({"format": FORMAT, "config": empty.to_dict()}, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def next_scale(iterations: list[dict], target_m: float) -> float:
+    """The next design-height scale from the runs so far (see the module docstring), within SCALE_RANGE."""
+    last = iterations[-1]
+    ratio = last["scale"] * target_m / last["measured_height_m"]
+    step = ratio
+    if len(iterations) >= 2:
+        prev = iterations[-2]
+        ds, dh = last["scale"] - prev["scale"], last["measured_height_m"] - prev["measured_height_m"]
+        if ds != 0 and dh / ds > 0:  # else no usable slope (noise larger than the step): the ratio
+            step = last["scale"] + (target_m - last["measured_height_m"]) * ds / dh
+    return min(max(step, SCALE_RANGE[0]), SCALE_RANGE[1])
+
+
+def _measured_height(summary: dict, kind: str) -> float | None:
+    value = summary.get("hm0_structure_m" if kind == "jonswap" else "wave_height_structure_m")
+    return float(value) if value is not None else None
+
+
+def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | None = None, tolerance: float = 0.02,
+              max_iterations: int = 3, log=print) -> Calibration:
+    """The calibration of ``cfg``'s wave in its tank (see the module docstring); from the cache when it
+    holds one for the same empty tank that converged to ``tolerance`` or better (or was not converged
+    with at least as many runs at that tolerance). ConfigError for a config it cannot calibrate,
+    CalibrationFailed where a run diverges or measures no wave."""
+    from ..errors import SimulationDiverged
+    from .runner import run_case
+
+    if not (0 < tolerance < 0.5):
+        raise ValueError(f"tolerance must lie in (0, 0.5), got {tolerance!r}")
+    if max_iterations < 1:
+        raise ValueError(f"max_iterations must be >= 1, got {max_iterations!r}")
+    empty = empty_tank_config(cfg)
+    key = cache_key(empty)
+    path = Path(cache_dir or output.default_cache_dir()) / "calibration" / f"{key}.json"
+    if path.is_file():
+        stored = json.loads(path.read_text())
+        reuse = (stored["converged"] and stored["tolerance"] <= tolerance) or (
+            stored["tolerance"] == tolerance and stored["max_iterations"] >= max_iterations)
+        if reuse:
+            return Calibration(**{k: stored[k] for k in ("factor", "target_height_m", "measured_height_m", "converged",
+                                                         "iterations", "key")}, cached=True)
+    target = empty.waves.height_m
+    scale, iterations = 1.0, []
+    for k in range(max_iterations):
+        run_cfg = dataclasses.replace(empty, waves=dataclasses.replace(empty.waves, generation_height_scale=scale),
+                                      run=dataclasses.replace(empty.run, progress=False))
+        with tempfile.TemporaryDirectory(prefix="owsc-calibration-") as tmp:
+            try:
+                summary = run_case(run_cfg, Path(tmp) / "run", device=device)
+            except SimulationDiverged as exc:
+                raise CalibrationFailed(f"calibration run {k + 1} (scale {scale:.4g}) diverged: {exc}", diverged=True) from None
+        measured = _measured_height(summary, empty.waves.kind)
+        if measured is None or not measured > 0:
+            raise CalibrationFailed(f"calibration run {k + 1}: no wave measured at the structure "
+                                    f"({summary.get('analysis_note') or measured})")
+        error = measured / target - 1
+        iterations.append({"scale": scale, "measured_height_m": measured, "error": error,
+                           "wall_time_s": summary["wall_time_s"]})
+        log(f"calibration {k + 1}: scale {scale:.4f} -> H {measured:.5g} m ({100 * error:+.2f} % of {target:g} m)")
+        if abs(error) <= tolerance:
+            break
+        scale = next_scale(iterations, target)
+    best = min(iterations, key=lambda it: abs(it["error"]))
+    result = Calibration(factor=best["scale"], target_height_m=target, measured_height_m=best["measured_height_m"],
+                         converged=abs(best["error"]) <= tolerance, iterations=iterations, key=key)
+    output.write_json(path, {**result.to_dict(), "tolerance": tolerance, "max_iterations": max_iterations,
+                             "format": FORMAT, "device": summary.get("device"), "empty_tank": empty.to_dict()})
+    return result

@@ -1,0 +1,126 @@
+"""owsc plot-sweep (agents/plot_sweep.py): the figures from synthetic sweep tables of the sweep's own schema;
+figures skipped without dual rows; the linear-theory curve at its optimum; --compare's % difference; bad
+input (CPU, no simulation)."""
+
+import json
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from agents import cli, plot_sweep, sweep
+
+FLUX = 2.0
+SCHEMA = sweep.schema(2)
+
+
+def row(case, powers, shape="rectangular", wc="wc4", damping=10.0, spacing=None, dp=0.01, wall=10.0,
+        diverged=False):
+    """One row of owsc sweep's table: every column of its schema, ``powers`` per flap (W/m)."""
+    r = dict.fromkeys(SCHEMA.names)
+    r.update(case=case, layout="single" if len(powers) == 1 else "dual", shape=shape, wave_condition=wc,
+             flaps=len(powers), spacing_wavelengths=spacing, damping=damping, window_start_s=11.54,
+             window_end_s=20.54, incident_energy_flux_w_m=FLUX, dp_m=dp, particles_per_tank=1000, tanks_in_batch=6,
+             wall_time_per_tank_s=wall, device="cpu (CPU)", diverged=diverged, divergence="density" if diverged else None)
+    if not diverged:
+        r.update(power_total_w=sum(powers), capture_factor_total=sum(powers) / FLUX)
+        for f, p in enumerate(powers):
+            r.update({f"power_{f}_w": p, f"capture_factor_{f}": p / FLUX, f"angle_amplitude_{f}_rad": 0.1})
+    return r
+
+
+def paper_rows(dual=True):
+    """wc4 (a surface-piercing flap) and wc5 (submerged), 2 shapes, 3 dampings; dual at 2 spacings; one diverged."""
+    rows = []
+    for wc in ("wc4", "wc5"):
+        for k, shape in enumerate(("rectangular", "diamond")):
+            for nu in (10.0, 40.0, 100.0):
+                p = 0.5 + 0.1 * k + nu / 200
+                rows.append(row(f"single_{wc}_{shape}_{nu:g}", [p], shape, wc, nu))
+                for s in (0.68, 1.0) if dual else ():
+                    rows.append(row(f"dual_{wc}_{shape}_{nu:g}_{s:g}", [1.1 * p, 0.8 * p], shape, wc, nu, s))
+    rows.append(row("single_wc4_rectangular_200", [0.0], damping=200.0, diverged=True))
+    return rows
+
+
+def write(folder, rows):
+    sweep.write_table(folder, rows, SCHEMA)
+    return folder / "results.parquet"
+
+
+def figures_json(folder):
+    return json.loads((folder / "figures.json").read_text())
+
+
+def test_every_figure_of_a_paper_like_table(tmp_path, capsys):
+    table = write(tmp_path / "sweep", paper_rows())
+    out = tmp_path / "figs"
+    assert cli.main(["plot-sweep", str(table), "--out", str(out)]) == 0
+    meta = figures_json(out)
+    assert meta["written"] == ["cf_vs_damping.png", "power_per_flap.png", "dual_vs_single.png", "power_by_shape.png"]
+    assert list(meta["skipped"]) == ["speed_accuracy.png"]
+    assert (meta["rows"], meta["diverged"]) == (37, 1)
+    for name in meta["written"]:
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "wc5: the flap is submerged: no linear theory" in meta["notes"]
+    assert "1 of 37 rows" in capsys.readouterr().out
+
+
+def test_without_dual_rows_figures_2_3_are_skipped(tmp_path, capsys):
+    table = write(tmp_path, [r for r in paper_rows(dual=False) if r["wave_condition"] == "wc5"])
+    assert plot_sweep.main([str(table)]) == 0  # --out: the table's folder
+    meta = figures_json(tmp_path)
+    assert meta["written"] == ["cf_vs_damping.png", "power_by_shape.png"]
+    assert meta["skipped"]["power_per_flap.png"] == meta["skipped"]["dual_vs_single.png"] == "no dual-flap case"
+    assert "power_per_flap.png skipped: no dual-flap case" in capsys.readouterr().out
+    assert not (tmp_path / "power_per_flap.png").exists()
+
+
+def test_linear_theory_curve_holds_the_optimum():
+    nus, cf, lin = plot_sweep.theory_curve(plot_sweep.REPO / "configs/paper/wc4.yaml", "rectangular", 110.0)
+    i = nus.index(lin["optimal_damping_n_m_s"])
+    assert cf[i] == pytest.approx(lin["capture_factor_at_optimal_damping"], rel=1e-12)
+    assert cf[i] == max(cf) and nus[0] == 0.0 and nus[-1] == 110.0
+    assert plot_sweep.theory_curve(plot_sweep.REPO / "configs/paper/wc5.yaml", "rectangular", 110.0) is None
+
+
+def test_theory_config_from_the_grid_base(tmp_path):
+    table = tmp_path / "results.parquet"
+    assert plot_sweep.config_for("wc2", table) == plot_sweep.REPO / "configs/paper/wc2.yaml"
+    assert plot_sweep.config_for("single_flap", table) is None  # no sweep.json: no grid
+    (tmp_path / "sweep.json").write_text(json.dumps({"grid": "configs/tiny/grid.yaml"}))
+    assert plot_sweep.config_for("single_flap", table).resolve() == plot_sweep.REPO / "configs/tiny/single_flap.yaml"
+
+
+def test_compare_gives_the_percent_difference(tmp_path, capsys):
+    fine = write(tmp_path / "fine", [row("a", [1.0], dp=0.01, wall=20.0), row("b", [2.0], dp=0.01, wall=20.0),
+                                     row("only_here", [3.0], dp=0.01, wall=20.0)])
+    coarse = write(tmp_path / "coarse", [row("a", [1.1], dp=0.02, wall=2.5), row("b", [1.5], dp=0.02, wall=2.5),
+                                         row("c", [0.0], dp=0.02, diverged=True)])
+    # the coarse table first: the reference is still the finer one
+    assert plot_sweep.main([str(coarse), "--compare", str(fine), "--out", str(tmp_path / "out")]) == 0
+    acc = figures_json(tmp_path / "out")["speed_accuracy"]
+    assert acc["reference"] == "fine/results.parquet" and acc["cases"] == 2
+    assert acc["percent_difference"] == pytest.approx({"a": 10.0, "b": 25.0})
+    assert (acc["median_percent"], acc["max_percent"], acc["max_case"]) == (pytest.approx(17.5), pytest.approx(25.0), "b")
+    assert acc["dp"] == ["dp 0.02 m", "dp 0.01 m"] and acc["median_wall_time_per_tank_s"] == [2.5, 20.0]
+    assert "median 17.5 %, max 25 % (b)" in capsys.readouterr().out
+    assert (tmp_path / "out" / "speed_accuracy.png").is_file()
+
+
+def test_bad_input_exits_2_naming_the_file(tmp_path, capsys):
+    missing = tmp_path / "nothere.parquet"
+    garbage = tmp_path / "garbage.parquet"
+    garbage.write_text("not parquet")
+    partial = tmp_path / "partial.parquet"
+    pq.write_table(pa.Table.from_pylist([row("a", [1.0])]).drop(["damping", "power_0_w"]), partial)
+    good = write(tmp_path, [row("a", [1.0])])
+    for argv, expected in (([str(missing)], f"no such file {missing}"),
+                           ([str(garbage)], f"{garbage} is not a readable table"),
+                           ([str(partial)], f"{partial} is not an owsc sweep table: it lacks the columns damping, power_0_w"),
+                           ([str(good), "--compare", str(partial)], f"{partial} is not an owsc sweep table")):
+        with pytest.raises(SystemExit) as e:
+            cli.main(["plot-sweep", *argv])
+        assert e.value.code == 2
+        err = capsys.readouterr().err
+        assert "owsc plot-sweep: error: " in err and expected in err, err

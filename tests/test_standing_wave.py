@@ -1,0 +1,63 @@
+"""The closed-tank standing wave (issue 23) against linear theory at two resolutions (CPU).
+
+configs/validation/standing_wave.yaml: L = 0.5 m, d = 0.25 m, first mode (kd = pi/2), a = 5 mm, three
+periods from the linear velocity field. Measured on this code (benchmarks/RESULTS.md, "Standing
+wave"): period -4.9 % / -4.1 % and loss 15 % / 9 % a period at 20 / 30 particles over the depth,
+against the 0.9 % / 0.6 % the artificial viscosity alone would take: the scheme dissipates an order
+of magnitude more than its viscosity, which issue 23 is to find and remove. The tolerances below hold
+today's state and fail if it gets worse or stops converging.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from solver import load_config
+from solver.cases.standing_wave import period_and_decay
+from solver.flume.wave_theory import standing_wave
+from solver.running.runner import run_case
+
+CONFIG = "configs/validation/standing_wave.yaml"
+
+
+def test_period_and_decay_of_a_damped_sine():
+    t = np.linspace(0, 3, 3001)
+    y = 0.004 * np.exp(-0.3 * t) * np.sin(2 * math.pi * t / 0.8 + 0.2)
+    fit = period_and_decay(t, y)
+    assert fit["period_s"] == pytest.approx(0.8, rel=1e-3) and fit["decay_rate_per_s"] == pytest.approx(0.3, rel=0.02)
+
+
+def test_velocity_field_is_the_linear_mode():
+    sw = standing_wave(0.5, 0.25, 1, 0.005)
+    k, omega = sw["wavenumber_rad_m"], sw["omega_rad_s"]
+    assert omega**2 == pytest.approx(9.81 * k * math.tanh(k * 0.25))
+    # no flow through the walls or the bed; w at the surface is d eta / dt = a omega cos(k x)
+    assert np.abs(sw["velocity"]([0.0, 0.5], [0.1, 0.2])[:, 0]).max() < 1e-12
+    assert np.abs(sw["velocity"]([0.1, 0.3], [0.0, 0.0])[:, 1]).max() < 1e-12
+    assert sw["velocity"](0.0, 0.25)[1] == pytest.approx(0.005 * omega)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = {}
+    for depth_over_dp in (20, 30):
+        folder = tmp_path_factory.mktemp(f"standing_{depth_over_dp}")
+        out[depth_over_dp] = run_case(load_config(CONFIG, [f"sph.dp={0.25 / depth_over_dp!r}"]), folder, device="cpu")
+    return out
+
+
+def test_period_against_linear_theory_at_two_resolutions(runs):
+    coarse, fine = runs[20], runs[30]
+    for s in (coarse, fine):
+        assert s["crossings"] >= 5
+        assert abs(s["period_error"]) < 0.06  # today -4.9 % and -4.1 %
+        assert 0.85 < s["first_peak_over_linear"] < 1.05
+    assert abs(fine["period_error"]) < abs(coarse["period_error"])  # it converges towards theory
+
+
+def test_decay_at_two_resolutions(runs):
+    coarse, fine = runs[20], runs[30]
+    assert fine["decay_per_period"] < coarse["decay_per_period"] < 0.2  # today 9 % and 15 % a period
+    for s in (coarse, fine):  # more than the artificial viscosity alone: the excess issue 23 is about
+        assert s["decay_per_period"] > s["decay_per_period_viscous_estimate"]

@@ -111,7 +111,10 @@ def test_compare_identical_starts_in_one_batch(tmp_path):
     assert p["constant:1"] > 0 and p["switched:1:1"] == p["constant:1"]  # same start, same damping: bit-equal
     assert p["switched:0.3:3"] != p["constant:1"]
     assert s["gains_pct"]["switched:1:1"]["constant:1"] == 0.0 and s["tanks"] == 3
-    assert (tmp_path / "cmp" / "energy.png").is_file() and (tmp_path / "cmp" / "controllers.png").is_file()
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is not None:  # the charts are optional (the [plots] extra)
+        assert (tmp_path / "cmp" / "energy.png").is_file() and (tmp_path / "cmp" / "controllers.png").is_file()
 
 
 def test_control_headroom_against_the_conjugate_control_bound():

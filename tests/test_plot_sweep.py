@@ -8,6 +8,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
+pytest.importorskip("matplotlib", reason="the figures need matplotlib: pip install -e '.[plots]'")
+
 from agents import cli, plot_sweep, sweep
 
 FLUX = 2.0

@@ -2,7 +2,8 @@
 as the tanks of one OWSCVectorEnv, into one table.
 
     owsc sweep GRID [--only PATTERN ...] [--out DIR] [--device cpu|cuda] [--max-tanks N] [--calibrate]
-               [--control-interval-s S] [--set K=V ...] [--cache-dir DIR] [--no-progress]
+               [--backend local|ray] [--address ADDRESS] [--control-interval-s S] [--set K=V ...]
+               [--cache-dir DIR] [--no-progress]
 
 Cases: the runs of GRID (solver.running.grid.expand_grid), with ``--set`` on top of each; ``--only`` keeps
 the cases whose name matches any of the fnmatch patterns (a pattern matching nothing is an error). Cases
@@ -47,6 +48,10 @@ the shared warm-up diverged, before the env was made). Per-flap columns go up to
 largest flap count; they are null where a case has fewer flaps, and every power, capture factor and
 amplitude of a diverged case is null (never NaN). ``sweep.json``: the grid, a hash of its expanded
 cases (names and overrides) with ``--set``, ``--control-interval-s`` and ``--calibrate``, the commands.
+
+Backends: ``local`` (default) runs the batches one after another in this process; ``ray`` makes each
+batch a Ray task on one GPU or CPU of a cluster (agents.sweep_ray, which says how lost workers are
+retried); the table is the same either way.
 
 Resumable: the table is rewritten whole (temporary file + rename) after each batch, so a killed sweep
 leaves the last complete table; run the same command again and the cases in the table are skipped. A
@@ -246,6 +251,27 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     return rows
 
 
+def run_layout_batch(batch: list[Case], group: list[Case], settings: dict) -> list[dict]:
+    """The rows of one batch of a layout, its wave calibrated first where ``settings["calibrate"]``
+    (cached, so only a layout's first batch pays): what one worker of the sweep does, locally or on Ray.
+    ``settings``: control_interval_s, device, cache_dir, calibrate."""
+    calibration = None
+    if settings["calibrate"]:
+        from solver.running.calibration import CalibrationFailed, calibrate
+
+        first = group[0]
+        try:
+            calibration = calibrate(first.cfg, settings["device"], settings["cache_dir"],
+                                    log=lambda m: print(f"{first.layout}: {m}", file=sys.stderr))
+        except CalibrationFailed as e:  # the layout's cases are rows that say so, and the sweep goes on
+            return [failed_row(c, f"wave calibration failed: {e}") for c in batch]
+        if not calibration.converged:
+            print(f"warning: {first.name}'s wave calibrated to {100 * calibration.error:+.1f} % of its target "
+                  f"(not within 2 % after {len(calibration.iterations)} runs); its rows carry the best factor",
+                  file=sys.stderr)
+    return run_batch(batch, group, settings["control_interval_s"], settings["device"], settings["cache_dir"], calibration)
+
+
 def failed_row(case: Case, cause: str) -> dict:
     """The row of a case that could not run (its powers null, ``diverged`` true with the cause)."""
     f = case.cfg.flaps
@@ -269,6 +295,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--calibrate", action="store_true",
                    help="scale each layout's paddle so the empty tank's wave at the structure is within 2 %% of the target "
                         "(solver.running.calibration; cached per wave, dp and tank)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="local: the batches one after another here (default); ray: each batch a Ray task (pip install -e '.[ray]')")
+    p.add_argument("--address", default=None, help="ray: the cluster to join (default: a local one; 'auto': RAY_ADDRESS)")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
@@ -327,6 +356,13 @@ def main(argv: list[str] | None = None) -> int:
                     empty_tank_config(g[0].cfg)  # a wave that cannot be calibrated: refused before any run
             except ValueError as e:  # solver.ConfigError too: a layout that cannot be built
                 parser.error(f"case {g[0].name}: {e}")
+    if args.address is not None and args.backend != "ray":
+        parser.error("argument --address: only with --backend ray")
+    if args.backend == "ray":
+        import importlib.util
+
+        if importlib.util.find_spec("ray") is None:
+            parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
     out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
     command = "owsc sweep " + shlex.join(argv)
     _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s, args.calibrate),
@@ -349,33 +385,23 @@ def main(argv: list[str] | None = None) -> int:
     bar = tqdm(total=len(chosen), initial=len(chosen & rows.keys()), unit="case", disable=args.no_progress,
                dynamic_ncols=True) if tqdm else None
     ran = 0
-    for g in groups:
-        todo = [c for c in g if c.name in chosen and c.name not in rows]
-        calibration = None
-        if todo and args.calibrate:
-            from solver.running.calibration import CalibrationFailed, calibrate
+    work = [(todo[k:k + args.max_tanks], g) for g in groups
+            for todo in [[c for c in g if c.name in chosen and c.name not in rows]] for k in range(0, len(todo), args.max_tanks)]
+    settings = {"control_interval_s": args.control_interval_s, "device": args.device, "cache_dir": args.cache_dir,
+                "calibrate": args.calibrate}
+    if args.backend == "ray":
+        from .sweep_ray import run_on_ray
 
-            try:
-                calibration = calibrate(g[0].cfg, args.device, args.cache_dir, log=lambda m: print(f"{g[0].layout}: {m}"))
-            except CalibrationFailed as e:  # the layout's cases are rows that say so, and the sweep goes on
-                for c in todo:
-                    rows[c.name] = failed_row(c, f"wave calibration failed: {e}")
-                write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
-                if bar is not None:
-                    bar.update(len(todo))
-                continue
-            if not calibration.converged:
-                print(f"warning: {g[0].name}'s wave calibrated to {100 * calibration.error:+.1f} % of its target "
-                      f"(not within 2 % after {len(calibration.iterations)} runs); its rows carry the best factor",
-                      file=sys.stderr)
-        for k in range(0, len(todo), args.max_tanks):
-            batch = todo[k:k + args.max_tanks]
-            for r in run_batch(batch, g, args.control_interval_s, args.device, args.cache_dir, calibration):
-                rows[r["case"]] = r
-            write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
-            ran += len(batch)
-            if bar is not None:
-                bar.update(len(batch))
+        finished = run_on_ray(work, settings, args.address)
+    else:
+        finished = (run_layout_batch(batch, g, settings) for batch, g in work)
+    for batch_rows in finished:
+        for r in batch_rows:
+            rows[r["case"]] = r
+        write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
+        ran += len(batch_rows)
+        if bar is not None:
+            bar.update(len(batch_rows))
     if bar is not None:
         bar.close()
     diverged = sorted(n for n in chosen if rows[n]["diverged"])

@@ -3,6 +3,7 @@
     python benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out OUT [--only NAME ...]
         [--max-wall-s 540] [--reference-power-w 16.0 --reference-theta-rad 0.339]
     python benchmarks/knob_map.py --case dam-break --dp 0.01 --device cuda --out OUT
+    python benchmarks/knob_map.py --case standing-wave --dp 0.0125 --device cpu --out OUT
     python benchmarks/knob_map.py --case flap --out OUT --plot-only
 
 ``flap``: the WC4 single-flap case of the convergence series (configs/paper/wc4.yaml, one
@@ -10,7 +11,9 @@ rectangular flap, nu = 20, sealed hinge, sized tank) at ``--hdp``; each variant'
 its mean absorbed power P_e and detrended angle amplitude against the converged estimate (defaults:
 16.0 W/m and 0.339 rad, benchmarks/RESULTS.md, "the run-to-run band"). ``dam-break``: the 2:1
 column of configs/validation/dam_break.yaml at ``--dp``; its error is the largest relative error of
-the surge front against Martin & Moyce (1952). Each variant (``VARIANTS``: CFL, speed of sound,
+the surge front against Martin & Moyce (1952). ``standing-wave``: the closed tank of
+configs/validation/standing_wave.yaml at ``--dp``; its error is that of the period against linear
+theory, and its loss per period is kept beside it (issue 23). Each variant (``VARIANTS``: CFL, speed of sound,
 integrator, density-diffusion variant and delta, shifting, artificial viscosity, kernel size, H/dp,
 the scene's lengths in wavelengths, the neighbour-cell size) is an ordinary `owsc run` folder
 OUT/<variant>/: a finished one is never repeated, an interrupted one resumes from its checkpoint, so
@@ -56,13 +59,15 @@ FLAP_ONLY = [
     ("flap-to-damping-0.5L", ["waves.structure_to_damping_wavelengths=0.5"]),
     ("damping-1L", ["waves.damping_length_wavelengths=1.0"]), ("damping-0.75L", ["waves.damping_length_wavelengths=0.75"]),
 ]
-VARIANTS = {"flap": COMMON + FLAP_ONLY, "dam-break": COMMON}
+VARIANTS = {"flap": COMMON + FLAP_ONLY, "dam-break": COMMON, "standing-wave": COMMON}
 
 
 def base_config(case: str, hdp: float, dp: float, extra: list[str]):
     if case == "flap":
         return "configs/paper/wc4.yaml", ["flaps.count=1", "flaps.shape=rectangular", "pto.damping=[20]",
                                           "waves.sizing=sized", f"waves.height_over_dp={hdp}"] + extra
+    if case == "standing-wave":
+        return "configs/validation/standing_wave.yaml", [f"sph.dp={dp}"] + extra
     return "configs/validation/dam_break.yaml", [f"sph.dp={dp}"] + extra
 
 
@@ -108,6 +113,10 @@ def row_of(case: str, name: str, folder: Path, reference: dict) -> dict:
         return {**row, "power_w": power, "theta_rad": theta,
                 "error_pct": 100 * (power / reference["power_w"] - 1),
                 "theta_error_pct": 100 * (theta / reference["theta_rad"] - 1)}
+    if case == "standing-wave":
+        err, loss = s.get("period_error"), s.get("decay_per_period")
+        return {**row, "power_w": None, "theta_rad": None, "theta_error_pct": None,
+                "error_pct": err and 100 * err, "loss_per_period_pct": loss and 100 * loss}
     mm = s.get("martin_moyce_max_abs_rel_error")  # absent where the run ends before the data's first point
     return {**row, "power_w": None, "theta_rad": None, "theta_error_pct": None, "error_pct": mm and 100 * mm}
 
@@ -119,7 +128,7 @@ def collect(case: str, out: Path, reference: dict) -> list[dict]:
 
 def write_table(out: Path, rows: list[dict]) -> None:
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    w = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)))  # a failed row has fewer
     w.writeheader()
     w.writerows(rows)
     output.write_text(out / "results.csv", buf.getvalue())
@@ -150,7 +159,8 @@ def plot(out: Path, rows: list[dict], case: str) -> None:
     ax.axhline(2.0, color="grey", ls="--", lw=1)
     ax.set_xscale("log")
     ax.set_xlabel("wall time (s)")
-    ax.set_ylabel("|P_e error| (%)" if case == "flap" else "|surge-front error| against Martin & Moyce (%)")
+    ax.set_ylabel({"flap": "|P_e error| (%)", "standing-wave": "|period error| against linear theory (%)"}.get(
+        case, "|surge-front error| against Martin & Moyce (%)"))
     ax.set_title(f"{case}: error against cost, one knob at a time ({rows[0]['device']}); x = failed", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     output.write_png(out / "knob_map.png", fig)

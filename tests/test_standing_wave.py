@@ -61,3 +61,18 @@ def test_decay_at_two_resolutions(runs):
     assert fine["decay_per_period"] < coarse["decay_per_period"] < 0.2  # today 9 % and 15 % a period
     for s in (coarse, fine):  # more than the artificial viscosity alone: the excess issue 23 is about
         assert s["decay_per_period"] > s["decay_per_period_viscous_estimate"]
+
+
+def test_verlet_fails_loudly_on_the_standing_wave(tmp_path):
+    """A failure the knob map found (benchmarks/RESULTS.md): the Verlet integrator lets this wave's
+    density run out of its band at about 0.72 s (d/dp 20). The run must stop there and say so, never
+    return numbers; the summary keeps the cause."""
+    import json
+
+    from solver.errors import SimulationDiverged
+
+    cfg = load_config(CONFIG, ["sph.integrator=verlet", "run.duration_s=1.0"])
+    with pytest.raises(SimulationDiverged, match="density"):
+        run_case(cfg, tmp_path / "verlet", device="cpu")
+    s = json.loads((tmp_path / "verlet" / "summary.json").read_text())
+    assert s["diverged"] and "density" in s["divergence"]["reason"] and 0.3 < s["divergence"]["time_s"] < 1.0

@@ -139,7 +139,6 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         parser.error(f"argument --policy: {e}")
     from solver.running import output
-    from solver.errors import ConfigError
 
     import warp as wp
 
@@ -155,12 +154,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --agent-config: {e}")
     phases = args.phases if args.phases is not None else list(range(spec["args"].get("warm_phases", 8)))
     sizes = [group_size(k, args) for k, _ in kinds]
-    try:
-        venv, notes = env_args.make_vector_env(spec, sum(sizes) * len(phases), args.device, args.cache_dir)
-    except ConfigError as e:
-        parser.error(str(e))
-    except ValueError as e:
-        parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
+    venv, notes = env_args.make_vector_env_or_exit(parser, spec, sum(sizes) * len(phases), args.device, args.cache_dir)
     lin = linear_optimum(venv.sim.config, venv.tanks.scene)
     headroom = control_headroom(venv.sim.config, venv.tanks.scene)
     try:

@@ -50,3 +50,15 @@ def make_vector_env(spec: dict, num_envs: int, device, cache_dir):
     for note in notes:
         print(f"warning: {note}", file=sys.stderr)
     return venv, notes
+
+
+def make_vector_env_or_exit(parser, spec: dict, num_envs: int, device, cache_dir):
+    """make_vector_env for a command: a config problem ends as ``parser.error`` naming its field."""
+    from solver.errors import ConfigError
+
+    try:
+        return make_vector_env(spec, num_envs, device, cache_dir)
+    except ConfigError as e:
+        parser.error(str(e))
+    except ValueError as e:
+        parser.error(f"argument config: {e}" if "config" in str(e) else str(e))

@@ -137,7 +137,6 @@ def main(argv: list[str] | None = None) -> int:
     if any(not (math.isfinite(f) and f > 0) for f in args.factors):
         parser.error(f"argument --factors: must be finite and > 0, got {args.factors}")
     from solver.running import output
-    from solver.errors import ConfigError
 
     import warp as wp
 
@@ -150,12 +149,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --agent-config: {e}")
     phases = args.phases if args.phases is not None else list(range(spec["args"].get("warm_phases", 8)))
     per_phase = args.count if args.controller == "constant" else len(args.factors) ** 2
-    try:
-        venv, notes = env_args.make_vector_env(spec, per_phase * len(phases), args.device, args.cache_dir)
-    except ConfigError as e:
-        parser.error(str(e))
-    except ValueError as e:
-        parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
+    venv, notes = env_args.make_vector_env_or_exit(parser, spec, per_phase * len(phases), args.device, args.cache_dir)
     lin = linear_optimum(venv.sim.config, venv.tanks.scene)
     headroom = control_headroom(venv.sim.config, venv.tanks.scene)
     dm = venv.damping_map

@@ -150,11 +150,10 @@ def episode_plan(cfg, control_interval_s: float) -> tuple[float, float, float]:
 def measure(t_s, angle_rad, energy_j, damping, scene) -> dict:
     """solver.bodies.flap_power.power_summary of one tank's samples (arrays [sample, flap], ``t_s`` the
     simulation time from w on) over owsc run's window: flap_power_summary's earliest start, but not before w."""
-    from solver.bodies.flap_power import power_summary
-    from solver.flume.analysis import arrival_time_s
+    from solver.bodies.flap_power import power_summary, power_window_earliest_s
 
-    steady = min(arrival_time_s(scene, max(scene.flaps_x_m)), t_s[-1] - 2 * scene.period_s)
-    return power_summary(t_s, angle_rad, energy_j, damping, scene.period_s, max(steady, t_s[0]))
+    return power_summary(t_s, angle_rad, energy_j, damping, scene.period_s,
+                         max(power_window_earliest_s(scene, t_s[-1]), t_s[0]))
 
 
 def schema(max_flaps: int):

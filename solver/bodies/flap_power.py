@@ -118,6 +118,14 @@ def power_summary(t_s, angle_rad, energy_j, damping, period_s: float, steady_fro
             "power_history": power_history(t, energy, period_s, steady_from_s, max_periods)}
 
 
+def power_window_earliest_s(scene, t_end_s: float) -> float:
+    """Where the power window may begin: once the waves have reached the last flap and settled
+    (solver.flume.analysis.arrival_time_s), or 2 periods before the end in a run too short for that."""
+    from ..flume.analysis import arrival_time_s
+
+    return min(arrival_time_s(scene, max(scene.flaps_x_m)), t_end_s - 2 * scene.period_s)
+
+
 def flap_power_summary(t, angle, energy, damping, scene, eta=None, rho0: float = RHO0_KG_M3,
                        g: float = GRAVITY_M_S2) -> dict:
     """Power and capture factor of the flaps of a wave scene over the last whole periods (at most 5),
@@ -128,7 +136,7 @@ def flap_power_summary(t, angle, energy, damping, scene, eta=None, rho0: float =
 
     sc, T = scene, scene.period_s
     steady = arrival_time_s(sc, max(sc.flaps_x_m))
-    out = power_summary(t, angle, energy, damping, T, min(steady, t[-1] - 2 * T))
+    out = power_summary(t, angle, energy, damping, T, power_window_earliest_s(sc, t[-1]))
     if out["power_periods"] == 0:
         return out
     out["power_window_steady"] = bool(out["power_window_s"][0] >= steady - 1e-9)  # False: a short run

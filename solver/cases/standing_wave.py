@@ -80,7 +80,7 @@ class StandingWave(CaseState):
         p, sw = self.cfg.sph, self.cfg.standing_wave
         rows = np.array(self.rows)
         t, signal = rows[:, 0], 0.5 * (rows[:, 1] - rows[:, 2])
-        k, omega, period = self.theory["wavenumber_rad_m"], self.theory["omega_rad_s"], self.theory["period_s"]
+        k, period = self.theory["wavenumber_rad_m"], self.theory["period_s"]
         h = smoothing_length(p.dp, p.coef_h)
         c0 = sound_speed_m_s(p.coef_sound, p.gravity_m_s2, self.cfg.tank.water_depth_m)
         nu = p.alpha_visc * h * c0 / 8

@@ -11,6 +11,11 @@ import math
 
 import numpy as np
 
+# Whole periods after the wave's arrival a record needs before it is analysed: a regular wave's height
+# (harmonic fit over at least 2 periods), a JONSWAP sea's Hm0 and Tp (a periodogram over 10 peak periods).
+MIN_PERIODS_REGULAR = 2
+MIN_PERIODS_JONSWAP = 10
+
 
 def harmonic_fit(t_s, eta_m, period_s: float, n_harmonics: int = 3, trend: bool = False) -> tuple[float, np.ndarray]:
     """Least-squares fit at the known frequency: returns (mean level, complex amplitudes A_1..A_n).
@@ -156,7 +161,7 @@ def regular_wave_summary(t, eta, eta_v, profile_eta, profile_volume, scene, g: f
     n_periods = int(round((t[window][-1] - t[window][0]) / T)) if window.sum() > 1 else 0
     out["analysis_window_s"] = [float(t[window][0]), float(t[window][-1])] if n_periods else None
     out["analysis_periods"] = n_periods
-    if n_periods < 2 or np.isnan(eta[window]).any():
+    if n_periods < MIN_PERIODS_REGULAR or np.isnan(eta[window]).any():
         out["analysis_note"] = "run too short (or a gauge ran dry) for a steady window of 2 whole periods"
         return out
     tw = t[window]
@@ -201,7 +206,7 @@ def irregular_wave_summary(t, eta, eta_v, scene) -> dict:
     t_arrive = arrival_time_s(sc, sc.structure_x_m)
     window = t >= t_arrive
     out = {"analysis_window_s": [float(t[window][0]), float(t[-1])] if window.sum() > 1 else None}
-    if window.sum() < 16 or (t[-1] - t_arrive) < 10 * sc.period_s:
+    if window.sum() < 16 or (t[-1] - t_arrive) < MIN_PERIODS_JONSWAP * sc.period_s:
         out["analysis_note"] = "a JONSWAP record needs at least 10 peak periods after the waves arrive"
         return out
     sg = sc.structure_gauge

@@ -28,13 +28,14 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import Config, FlapsConfig, PtoConfig, RunConfig
+from ..config import Config, FlapsConfig, PtoConfig, RunConfig, WavesConfig
 from ..errors import ConfigError
-from ..flume.analysis import arrival_time_s
+from ..flume.analysis import MIN_PERIODS_JONSWAP, MIN_PERIODS_REGULAR, arrival_time_s
 from . import output
 
 FORMAT = "solver.calibration/1"
-SCALE_RANGE = (0.2, 3.0)  # waves.generation_height_scale's allowed values (the config caps it at 3)
+# The scales the iteration may try: from 0.2 to the config's own cap on waves.generation_height_scale.
+SCALE_RANGE = (0.2, next(f.metadata["le"] for f in dataclasses.fields(WavesConfig) if f.name == "generation_height_scale"))
 
 
 class CalibrationFailed(ValueError):
@@ -89,7 +90,7 @@ def empty_tank_config(cfg: Config) -> Config:
                       progress=False, checkpoint_every_s=0.0),
     ).validate()
     _, empty_scene = resolve_wave_scene(empty)
-    periods = 10 if empty.waves.kind == "jonswap" else 2
+    periods = MIN_PERIODS_JONSWAP if empty.waves.kind == "jonswap" else MIN_PERIODS_REGULAR  # what the analysis needs
     need = arrival_time_s(empty_scene, empty_scene.structure_x_m) + periods * empty_scene.period_s
     if empty.run.duration_s < need:
         raise ConfigError("run.duration_s", f"{empty.run.duration_s:g} s leaves no {periods} whole periods at the "

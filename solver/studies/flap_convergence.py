@@ -15,8 +15,6 @@ resolutions of a sizing are monotone.
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
 import sys
 from pathlib import Path
@@ -112,12 +110,7 @@ def main(argv=None) -> int:
     if not rows:
         print("no finished runs yet")
         return 0
-    keys = list(dict.fromkeys(k for r in rows for k in r))
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=keys)
-    w.writeheader()
-    w.writerows(rows)
-    output.write_text(out / "results.csv", buf.getvalue())
+    output.write_csv(out / "results.csv", rows)
     plot(out, rows, f"WC{a.wc}, {a.shape}, nu = {a.damping:g}: convergence against cost ({rows[0]['device']})")
     for r in rows:
         print({k: r.get(k) for k in ("sizing", "height_over_dp", "wall_time_s", "mean_power_total_w", "theta_amplitude_rad",

@@ -26,18 +26,14 @@ Writes OUT/results.csv and OUT/knob_map.png (error against wall time, failures m
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import math
 import sys
-import time
 from pathlib import Path
 
 from ..config import load_config
-from ..errors import RunStopped, SimulationDiverged
 from ..running import output
-from ..running.runner import CHECKPOINT, run_case
+from .speed_accuracy import run_folders
 
 # (name, overrides) per case; "baseline" first. The flap case's scene keys are in wavelengths.
 COMMON = [
@@ -73,27 +69,13 @@ def base_config(case: str, hdp: float, dp: float, extra: list[str]):
 
 def run_map(case: str, names: list[str], hdp: float, dp: float, device: str | None, out: Path, max_wall_s: float,
             extra: list[str]) -> None:
-    t0 = time.perf_counter()
     variants = dict(VARIANTS[case])
-    for name in names:
-        folder = out / name
-        if (folder / "summary.json").is_file():
-            continue
-        if time.perf_counter() - t0 > max_wall_s:
-            print(f"stopping before {name}: --max-wall-s {max_wall_s} reached (rerun to continue)")
-            return
-        path, overrides = base_config(case, hdp, dp, extra)
-        cfg = load_config(path, overrides + variants[name] + ["run.progress=false", "run.checkpoint_every_s=60"])
-        resume = (folder / CHECKPOINT).is_file()
-        folder.mkdir(parents=True, exist_ok=True)
-        print(f"{'resuming' if resume else 'running'} {name}", flush=True)
-        try:
-            run_case(cfg, folder, device=device, resume=resume)
-        except SimulationDiverged as exc:
-            print(f"{name}: {exc}")
-        except RunStopped as exc:
-            print(f"{name}: {exc}; rerun the map to continue")
-            return
+    path, overrides = base_config(case, hdp, dp, extra)
+
+    def config(name):
+        return lambda: load_config(path, overrides + variants[name] + ["run.progress=false", "run.checkpoint_every_s=60"])
+
+    run_folders(((out / name, config(name)) for name in names), device, max_wall_s)
 
 
 def row_of(case: str, name: str, folder: Path, reference: dict) -> dict:
@@ -124,14 +106,6 @@ def row_of(case: str, name: str, folder: Path, reference: dict) -> dict:
 def collect(case: str, out: Path, reference: dict) -> list[dict]:
     order = [n for n, _ in VARIANTS[case]]
     return [row_of(case, n, out / n, reference) for n in order if (out / n / "summary.json").is_file()]
-
-
-def write_table(out: Path, rows: list[dict]) -> None:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)))  # a failed row has fewer
-    w.writeheader()
-    w.writerows(rows)
-    output.write_text(out / "results.csv", buf.getvalue())
 
 
 def plot(out: Path, rows: list[dict], case: str) -> None:
@@ -192,7 +166,7 @@ def main(argv=None) -> int:
     if not rows:
         print("no finished runs yet")
         return 0
-    write_table(out, rows)
+    output.write_csv(out / "results.csv", rows)
     plot(out, rows, a.case)
     for r in rows:
         err = ("DIVERGED " + str(r["failure"]) if r["diverged"] else

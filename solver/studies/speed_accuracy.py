@@ -14,8 +14,6 @@ and the extrapolated point is marked (hollow marker, 'estimated' in the table).
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import math
 import sys
@@ -28,30 +26,39 @@ from ..errors import RunStopped, SimulationDiverged
 from ..running.runner import CHECKPOINT, run_case
 
 
+def run_folders(jobs, device: str | None, max_wall_s: float) -> None:
+    """Runs each (folder, make_config) of ``jobs`` in turn as an ordinary run folder: a finished one
+    (summary.json) is skipped, an interrupted one resumes from its checkpoint, a diverged one keeps
+    its summary and the series goes on; SIGTERM (RunStopped) or ``max_wall_s`` ends the series, to be
+    rerun. Shared by the study series (speed_accuracy, flap_convergence, knob_map)."""
+    t0 = time.perf_counter()
+    for folder, make_config in jobs:
+        if (folder / "summary.json").is_file():
+            continue
+        if time.perf_counter() - t0 > max_wall_s:
+            print(f"stopping before {folder.name}: --max-wall-s {max_wall_s} reached (rerun to continue)")
+            return
+        resume = (folder / CHECKPOINT).is_file()
+        folder.mkdir(parents=True, exist_ok=True)
+        cfg = make_config()
+        print(f"{'resuming' if resume else 'running'} {folder.name}", flush=True)
+        try:
+            run_case(cfg, folder, device=device, resume=resume)
+        except SimulationDiverged as exc:
+            print(f"{folder.name}: {exc}")
+        except RunStopped as exc:
+            print(f"{folder.name}: {exc}; rerun the series to continue")
+            return
+
+
 def run_series(wc: int, hdps: list[float], sizings: list[str], device: str | None, out: Path,
                max_wall_s: float, extra: list[str]) -> None:
-    t0 = time.perf_counter()
-    for sizing in sizings:
-        for hdp in hdps:
-            folder = out / f"{sizing}_hdp{hdp:g}"
-            if (folder / "summary.json").is_file():
-                continue
-            if time.perf_counter() - t0 > max_wall_s:
-                print(f"stopping before {folder.name}: --max-wall-s {max_wall_s} reached (rerun to continue)")
-                return
-            resume = (folder / CHECKPOINT).is_file()
-            folder.mkdir(parents=True, exist_ok=True)
-            cfg = load_config(f"configs/paper/wc{wc}.yaml",
-                              [f"waves.sizing={sizing}", f"waves.height_over_dp={hdp}", "run.progress=false",
-                               "run.checkpoint_every_s=60"] + extra)
-            print(f"{'resuming' if resume else 'running'} {folder.name}", flush=True)
-            try:
-                run_case(cfg, folder, device=device, resume=resume)
-            except SimulationDiverged as exc:
-                print(f"{folder.name}: {exc}")
-            except RunStopped as exc:
-                print(f"{folder.name}: {exc}; rerun the series to continue")
-                return
+    def config(sizing, hdp):
+        return lambda: load_config(f"configs/paper/wc{wc}.yaml", [f"waves.sizing={sizing}", f"waves.height_over_dp={hdp}",
+                                                                  "run.progress=false", "run.checkpoint_every_s=60"] + extra)
+
+    run_folders(((out / f"{sizing}_hdp{hdp:g}", config(sizing, hdp)) for sizing in sizings for hdp in hdps),
+                device, max_wall_s)
 
 
 def richardson(dps: list[float], values: list[float]) -> tuple[float, float] | None:
@@ -113,12 +120,7 @@ def collect(out: Path) -> list[dict]:
 
 
 def write_table(out: Path, rows: list[dict]) -> None:
-    keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0]).index(k) if k in rows[0] else 99)
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=keys)
-    w.writeheader()
-    w.writerows(rows)
-    output.write_text(out / "results.csv", buf.getvalue())
+    output.write_csv(out / "results.csv", rows)
 
 
 def plot(out: Path, rows: list[dict], wc: int) -> None:

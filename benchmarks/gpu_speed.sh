@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # One device call: throughput of this tree against an older one on the same card, and the WC4 flap
 # case (sealed, H/dp 15) with both, so a speed change is checked against its answer.
-# Usage on the GPU machine: bash benchmarks/gpu_speed.sh OUTDIR OLD_TREE.tar [MID_TREE.tar]
-#   (a tree: `git archive COMMIT solver configs pyproject.toml`; MID, if given, is benchmarked too)
+# Usage on the GPU machine: bash benchmarks/gpu_speed.sh OUTDIR OLD_TREE.tar [KEY=VALUE ...]
+#   (a tree: `git archive COMMIT solver configs pyproject.toml`). Each KEY=VALUE names a variant of
+#   this tree (`--set KEY=VALUE`) that is benchmarked and run on the flap case as well.
 #   bench: 10k (one small tank: steps/s), 250k, 1M, 4M particles, 300 timed steps; this tree also with
-#   run.cells_per_support=2 and with --profile at 1M (GPU time per kernel per step).
+#   --profile at 1M (GPU time per kernel per step).
 set -uo pipefail
-out=${1:?output folder}; old_tar=${2:?old tree tar}; mid_tar=${3:-}
+out=${1:?output folder}; old_tar=${2:?old tree tar}; shift 2
 mkdir -p "$out/runs"
 export PYTHONUNBUFFERED=1
 here=$(pwd)
@@ -16,15 +17,17 @@ bench() { python3 -m solver.cli bench --device cuda --steps 300 "$@" 2>&1 >/dev/
 flap() { python3 -m solver.cli run "$case_cfg" --device cuda --no-progress --out "$1" "${@:2}" > "$1.log" 2>&1; \
          python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(sys.argv[1], s['steps'], 'steps', round(s['wall_time_s'],1), 's', 'P_e', s['mean_power_w'], 'W/m', 'theta', s.get('theta_amplitude_rad'))" "$1/summary.json"; }
 mkdir -p /tmp/old_tree && tar -xf "$old_tar" -C /tmp/old_tree
-[ -n "$mid_tar" ] && mkdir -p /tmp/mid_tree && tar -xf "$mid_tar" -C /tmp/mid_tree
 {
   echo "== this tree: bench";                  bench --sizes 10k,250k,1m,4m --out "$out/bench_new.json"
-  echo "== this tree: bench, cells of h";      bench --sizes 10k,250k,1m,4m --set run.cells_per_support=2 --out "$out/bench_new_r2.json"
+  for v in "$@"; do
+    echo "== this tree, $v: bench";            bench --sizes 10k,250k,1m,4m --set "$v" --out "$out/bench_${v//[^a-z0-9]/_}.json"
+  done
   echo "== this tree: profile 1M";             bench --sizes 1m --steps 50 --profile --out "$out/profile_new.json"
   ( cd /tmp/old_tree && echo "== old tree: bench" && bench --sizes 10k,250k,1m,4m --out "$out/bench_old.json" )
-  [ -n "$mid_tar" ] && ( cd /tmp/mid_tree && echo "== mid tree: bench" && bench --sizes 10k,250k,1m,4m --out "$out/bench_mid.json" )
   echo "== this tree: sealed WC4 H/dp 15";     flap "$out/runs/new"
-  echo "== this tree, cells of h";             flap "$out/runs/new_r2" --set run.cells_per_support=2
+  for v in "$@"; do
+    echo "== this tree, $v: sealed WC4 H/dp 15"; flap "$out/runs/${v//[^a-z0-9]/_}" --set "$v"
+  done
   ( cd /tmp/old_tree && echo "== old tree: sealed WC4 H/dp 15" && flap "$out/runs/old" )
 } 2>&1 | tee "$out/session.txt"
 find "$out/runs" -name "particles_final.npz" -delete

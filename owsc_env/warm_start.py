@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 
-FORMAT = "owsc_env.warm_start/2"  # bump when the snapshot layout changes
+FORMAT = "owsc_env.warm_start/3"  # bump when the snapshot layout changes
 _MEMORY: dict[str, "WarmStart"] = {}
 
 

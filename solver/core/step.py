@@ -2,9 +2,10 @@
 
 Phases (function: kernel):
 
-1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also clears the cell
-                       ranges), radix sort, gather_state
-                       (which also writes each slot's EOS record: p / rho^2, c, V, rho), find_cell_ranges.
+1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also counts the
+                       particles per cell), radix sort, gather_state
+                       (which also writes each slot's EOS record: p / rho^2, c, V, rho), and the
+                       cell lists: an exclusive scan of the counts (cell_first).
                        Also the first check: a particle outside its tank's grid.
 2. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
                        delta-SPH only).
@@ -54,8 +55,8 @@ class Workspace:
     alt: ParticleArrays  # second particle buffer, target of the predictor's sort
     keys: wp.array  # int32, 2n (radix sort needs twice the count)
     perm: wp.array
-    cell_start: wp.array
-    cell_end: wp.array
+    cell_count: wp.array  # int32 per cell (+ 1): particles per cell, counted by compute_cell_keys
+    cell_first: wp.array  # int32 per cell (+ 1): first sorted slot of each cell, the last entry n
     grad_rho: wp.array
     eos: wp.array  # vec4 per slot: (p / rho^2, c, V, rho), kernels.common.eos_values
     drho_dt: wp.array
@@ -80,7 +81,8 @@ class Workspace:
         return Workspace(
             alt=ParticleArrays.empty(n, dev),
             keys=wp.zeros(2 * n, wp.int32, device=dev), perm=wp.zeros(2 * n, wp.int32, device=dev),
-            cell_start=wp.zeros(total_cells, wp.int32, device=dev), cell_end=wp.zeros(total_cells, wp.int32, device=dev),
+            cell_count=wp.zeros(total_cells + 1, wp.int32, device=dev),
+            cell_first=wp.zeros(total_cells + 1, wp.int32, device=dev),
             grad_rho=wp.zeros(n, wp.vec2, device=dev), eos=wp.zeros(n, wp.vec4, device=dev),
             drho_dt=wp.zeros(n, float, device=dev),
             accel=wp.zeros(n, wp.vec2, device=dev), grad_c=wp.zeros(n, wp.vec2, device=dev),
@@ -100,14 +102,15 @@ def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: W
     """Cell keys of src, radix sort, gather src into dst in cell order (with each slot's EOS values,
     and the previous-step velocity and density where ``with_previous``), cell ranges of dst."""
     n, dev = model.n, model.device
+    ws.cell_count.zero_()
     wp.launch(kn.compute_cell_keys, n, inputs=[src.pos, model.world, src.pid, model.grid_origin, model.params,
                                                 ws.keys, ws.perm, ws.fail_info, ws.fail_vals, state.clock,
-                                                ws.cell_start, ws.cell_end, n], device=dev)
+                                                ws.cell_count], device=dev)
     wp.utils.radix_sort_pairs(ws.keys, ws.perm, n, end_bit=ws.key_bits)
     wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), src.pos, src.vel, src.rho,
                                            src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos, dst.vel, dst.rho,
                                            dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos], device=dev)
-    wp.launch(kn.find_cell_ranges, n, inputs=[ws.keys, n, ws.cell_start, ws.cell_end], device=dev)
+    wp.utils.array_scan(ws.cell_count, ws.cell_first, inclusive=False)
 
 
 # ---------------------------------------------------------------- 2. density-diffusion gradient
@@ -116,14 +119,14 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
     p = model.params
     if p.ddt_kind != DDT_RENORMALIZED:
         return
-    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, ws.eos, a.kind,
+    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_first, a.pos, ws.eos, a.kind,
                                                           p, ws.grad_rho],
               device=model.device, block_dim=model.config.run.cuda_block_dim)
 
 
 # ---------------------------------------------------------------- 3. forces (continuity, momentum, diffusion, shifting sums)
 def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool):
-    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind,
+    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_first, a.pos, a.vel, ws.eos, a.kind,
                                                ws.grad_rho, model.params, int(with_shift_terms),
                                                int(reduce_dt), ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
                                                ws.red_visc, ws.red_vel],
@@ -131,11 +134,14 @@ def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: boo
 
 
 # ---------------------------------------------------------------- 4. time step
+TIME_STEP_THREADS = 64  # threads per tank reducing its REDUCE_SLOTS slots (a single thread took 1/6 of a small tank's step)
+
+
 def time_step(model: Model, state: State, ws: Workspace, a: ParticleArrays):
     """Each tank's dt from its own criteria (0 for a tank at its end time or failed)."""
-    wp.launch(ki.compute_time_step, model.n_tanks, inputs=[model.params, ws.red_acc, ws.red_visc, ws.red_vel, state.clock,
-                                                            ws.fail_info, ws.fail_vals, a.pid],
-              device=model.device)
+    wp.launch_tiled(ki.compute_time_step, dim=[model.n_tanks], inputs=[model.params, ws.red_acc, ws.red_visc, ws.red_vel,
+                                                                    state.clock, ws.fail_info, ws.fail_vals, a.pid],
+                    block_dim=TIME_STEP_THREADS, device=model.device)
 
 
 # ---------------------------------------------------------------- 5. bodies

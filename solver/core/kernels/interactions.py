@@ -92,8 +92,8 @@ def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
 
 
 @wp.kernel
-def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
-                          cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int32),
+                          pos: wp.array(dtype=wp.vec2d),
                           eos: wp.array(dtype=wp.vec4), kind: wp.array(dtype=wp.int32), p: SphParams,
                           grad_rho: wp.array(dtype=wp.vec2)):
     """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only."""
@@ -107,7 +107,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
     g = wp.vec2(0.0, 0.0)
     c = cell_of_key(keys[i], p)
     for dz in range(-p.cell_reach, p.cell_reach + 1):
-        rr = neighbour_row(c, dz, p, cell_start, cell_end)
+        rr = neighbour_row(c, dz, p, cell_first)
         for j in range(rr[0], rr[1]):
             if j == i or kind[j] != KIND_FLUID:
                 continue
@@ -132,8 +132,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
 
 
 @wp.kernel
-def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
-               cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
                kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams, with_shift_terms: int,
                reduce_dt: int,
@@ -166,7 +165,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
 
     c = cell_of_key(keys[i], p)
     for dz in range(-p.cell_reach, p.cell_reach + 1):
-        rr = neighbour_row(c, dz, p, cell_start, cell_end)
+        rr = neighbour_row(c, dz, p, cell_first)
         for j in range(rr[0], rr[1]):
             if j == i:
                 continue

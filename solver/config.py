@@ -57,11 +57,17 @@ class SphConfig:
     rho0_kg_m3: float = spec(RHO0_KG_M3, "kg/m^3", "reference density", gt=0)
     gravity_m_s2: float = spec(GRAVITY_M_S2, "m/s^2", "gravitational acceleration (acts along -z)", ge=0)
     alpha_visc: float = spec(0.01, "-", "Monaghan artificial viscosity coefficient", ge=0)
+    visco_bound_factor: float = spec(1.0, "-", "multiplies the artificial viscosity between fluid and boundary particles (DualSPHysics' ViscoBoundFactor; 0 = no viscous friction from walls, bed and bodies)", ge=0)
     density_diffusion: Literal["renormalized", "fourtakas", "molteni", "none"] = spec(
         "renormalized", "-",
         "delta-SPH term: renormalized = paper eqs. (9)-(11) (Antuono 2010 / Marrone 2011); "
         "fourtakas = Fourtakas 2019 (hydrostatic part removed, no gradient pass); molteni = Molteni-Colagrossi 2009; none")
     delta: float = spec(0.1, "-", "density diffusion coefficient", ge=0, le=1)
+    density_gradient: Literal["in_force_pass", "separate_pass"] = spec(
+        "in_force_pass", "-",
+        "renormalized delta-SPH only, where its density gradient is summed: in_force_pass = by the step's first "
+        "force pass, at t^n, for the second (that first pass uses the previous step's gradient), one neighbour "
+        "pass fewer a step; separate_pass = by a pass of its own before the first force pass (both at t^n)")
     cfl: float = spec(0.2, "-", "CFL number of the DualSPHysics time-step criteria", gt=0)
     integrator: Literal["symplectic", "verlet"] = spec("symplectic", "-", "time integration scheme")
     verlet_euler_every: int = spec(40, "steps", "Verlet: an Euler step every this many steps", ge=1)

@@ -156,6 +156,7 @@ def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     p.kernel_norm = 7.0 / (4.0 * math.pi * h * h)
     p.grad_factor = -5.0 * p.kernel_norm / (h * h)
     p.alpha_visc = s.alpha_visc
+    p.alpha_visc_bound = s.alpha_visc * s.visco_bound_factor
     p.eta2 = 0.01 * h * h
     p.ddt_kind = DDT_KINDS[s.density_diffusion] if s.delta > 0 else DDT_NONE
     p.ddt_coef = s.delta * h * c0

@@ -23,7 +23,7 @@ from .kernels import bodies, common, integrate, interactions, neighbours, tanks
 from .constants import (CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
                         FAIL_Z)
 from .model import PARTICLE_FIELDS, Control, Model, ParticleArrays, State, build
-from .step import STEPPERS, Workspace, sort_particles
+from .step import STEPPERS, Workspace, density_gradient, sort_particles
 
 FAILURE_REASONS = {
     common.FAIL_NONFINITE: "non-finite position, velocity or density (NaN/inf)",
@@ -45,11 +45,12 @@ CONTROL_FIELDS = ("motion_kind", "pto_damping", "amp", "omega", "phase", "ramp_s
 @dataclass
 class TankSnapshot:
     """One tank's complete state on the device: particles in their slot order (ids local to the tank),
-    its cell lists (cell_first of its cells, slots local to the tank), body state, Control rows, clock
-    row [t, dt, t_end] and step count."""
+    its cell lists (cell_first of its cells, slots local to the tank), the density-diffusion gradient
+    of its last step, body state, Control rows, clock row [t, dt, t_end] and step count."""
 
     particles: ParticleArrays
     cell_first: wp.array
+    grad_rho: wp.array
     bodies: dict  # BODY_STATE_FIELDS -> array of bodies_per_tank rows
     control: dict  # CONTROL_FIELDS -> array of bodies_per_tank rows
     clock: wp.array  # float64 (1, 3)
@@ -63,6 +64,7 @@ class TankSnapshot:
         """Host copy, keyed like :meth:`Simulator.save_state` (for ``np.savez``)."""
         out = {f"particles.{k}": getattr(self.particles, k).numpy().copy() for k in self.particles.names()}
         out["cells.first"] = self.cell_first.numpy().copy()
+        out["workspace.grad_rho"] = self.grad_rho.numpy().copy()
         out.update({f"state.{k}": v.numpy().copy() for k, v in self.bodies.items()})
         out.update({f"control.{k}": v.numpy().copy() for k, v in self.control.items()})
         out["state.clock"] = self.clock.numpy().copy()
@@ -105,11 +107,19 @@ class Simulator:
         self.wall_time_s = 0.0  # time spent inside advance_to
         self._sort_in_place()
 
-    def _sort_in_place(self):
-        """Sorts State by cell (through the workspace buffer) so cell ranges match the State arrays."""
-        a, b = self.state.particles, self.ws.alt
-        sort_particles(self.model, a, b, self.ws, self.state, with_previous=True)
+    def _sort_in_place(self, with_gradient: bool = False):
+        """Sorts State by cell (through the workspace buffer) so cell lists match the State arrays.
+
+        The density-diffusion gradient (ws.grad_rho) is carried along where ``with_gradient`` (a
+        snapshot's), else computed afresh for the sorted state (solver.core.step: the step's first
+        force pass reads the last step's)."""
+        a, b, ws = self.state.particles, self.ws.alt, self.ws
+        sort_particles(self.model, a, b, ws, self.state, with_previous=True)
         a.assign_from(b)
+        if with_gradient:
+            wp.copy(ws.grad_rho, ws.grad_lag)
+        else:
+            density_gradient(self.model, a, ws)
 
     # ------------------------------------------------------------------ setup
     def _load_kernels(self) -> float:
@@ -371,13 +381,15 @@ class Simulator:
             snap[f"state.{k}"] = getattr(self.state, k).numpy().copy()
         for k in CONTROL_FIELDS:
             snap[f"control.{k}"] = getattr(self.control, k).numpy().copy()
+        snap["workspace.grad_rho"] = self.ws.grad_rho.numpy().copy()
         return snap
 
     def load_state(self, snap: dict[str, np.ndarray]) -> None:
         n = self.model.n_tanks
         for key, value in snap.items():
             group, name = key.split(".", 1)
-            target = {"particles": self.state.particles, "state": self.state, "control": self.control}[group]
+            target = {"particles": self.state.particles, "state": self.state, "control": self.control,
+                      "workspace": self.ws}[group]
             arr = getattr(target, name)
             if name == "clock" and value.shape == (3,):  # checkpoint of one batch-wide clock
                 value = np.tile(value, (n, 1))
@@ -388,14 +400,15 @@ class Simulator:
             arr.assign(value)
         self.ws.fail_info.zero_()
         self.ws.fail_vals.zero_()
-        self._sort_in_place()
+        # A checkpoint written before the gradient was state has none: it is computed for the loaded state.
+        self._sort_in_place(with_gradient="workspace.grad_rho" in snap)
 
     def _tank_blocks(self):
         """(name, batch array, rows per tank) of everything that makes up one tank."""
         m, s, c, ws = self.model, self.state, self.control, self.ws
         nb = m.bodies_per_tank
         blocks = [(f"particles.{k}", getattr(s.particles, k), m.n_per_tank) for k in s.particles.names()]
-        blocks += [("cells.first", ws.cell_first, m.params.ncells)]
+        blocks += [("cells.first", ws.cell_first, m.params.ncells), ("workspace.grad_rho", ws.grad_rho, m.n_per_tank)]
         blocks += [(f"state.{k}", getattr(s, k), nb) for k in BODY_STATE_FIELDS]
         blocks += [(f"control.{k}", getattr(c, k), nb) for k in CONTROL_FIELDS]
         blocks += [("state.clock", s.clock, 1), ("state.steps", s.steps, 1)]
@@ -408,7 +421,7 @@ class Simulator:
 
     def _snapshot_arrays(self, arrays: dict) -> TankSnapshot:
         p = ParticleArrays(**{k: arrays[f"particles.{k}"] for k in PARTICLE_FIELDS})
-        return TankSnapshot(particles=p, cell_first=arrays["cells.first"],
+        return TankSnapshot(particles=p, cell_first=arrays["cells.first"], grad_rho=arrays["workspace.grad_rho"],
                             bodies={k: arrays[f"state.{k}"] for k in BODY_STATE_FIELDS},
                             control={k: arrays[f"control.{k}"] for k in CONTROL_FIELDS},
                             clock=arrays["state.clock"], steps=arrays["state.steps"])
@@ -434,7 +447,7 @@ class Simulator:
         m, dev = self.model, self.model.device
         npt = m.n_per_tank
         arrays = {f"particles.{k}": getattr(snap.particles, k) for k in snap.particles.names()}
-        arrays.update({"cells.first": snap.cell_first, "state.clock": snap.clock,
+        arrays.update({"cells.first": snap.cell_first, "workspace.grad_rho": snap.grad_rho, "state.clock": snap.clock,
                        "state.steps": snap.steps})
         arrays.update({f"state.{k}": v for k, v in snap.bodies.items()})
         arrays.update({f"control.{k}": v for k, v in snap.control.items()})

@@ -4,14 +4,16 @@ Phases (function: kernel):
 
 1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also counts the
                        particles per cell), radix sort, gather_state
-                       (which also writes each slot's EOS record: p / rho^2, c, V, rho), and the
-                       cell lists: an exclusive scan of the counts (cell_first).
+                       (which also writes each slot's EOS record: p / rho^2, c, V, rho, and carries
+                       the last density-diffusion gradient), and the cell lists: an exclusive scan
+                       of the counts (cell_first).
                        Also the first check: a particle outside its tank's grid.
 2. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
-                       delta-SPH only).
+                       delta-SPH with sph.density_gradient = separate_pass only).
 3. forces              ``forces``: interactions.force_pass, one fused neighbour loop summing the pair
                        terms (continuity, momentum with artificial viscosity, density diffusion, and
-                       the shifting sums), each one ``@wp.func`` in kernels/interactions.py.
+                       the shifting sums), each one ``@wp.func`` in kernels/interactions.py; the
+                       step's first pass also sums the density-diffusion gradient (in_force_pass).
 4. time step           ``time_step``: integrate.compute_time_step (each tank's dt; a collapsed dt is a failure).
 5. bodies              ``bodies``: integrate.prescribed_body_motion (paddle), then bodies.hinge_torque_terms
                        and hinge_update (flaps; it sums its torque terms in id order).
@@ -31,6 +33,14 @@ one with q > 1.98, where the Wendland kernel's gradient is about 1e-5 of its pea
 q > 1.94 and 2.5e-4); the gradient term is a correction of the diffusion, which itself changes
 density by far less than 1 % over dt / 2.
 DualSPHysics' symplectic step re-sorts and recomputes before its corrector.
+
+The renormalised density-diffusion term needs each neighbour's density gradient <grad rho>^L, a
+neighbour sum of its own. By default (sph.density_gradient = in_force_pass) the step's first force
+pass sums it at t^n while it reads the gradients the previous step's first pass left (carried
+through the sort): the corrector then uses the gradient of t^n exactly as with a separate pass, and
+only the predictor's diffusion lags, by one step (a correction of a correction, over dt); the step
+saves a whole neighbour pass. The gradient is part of a tank's state: snapshots carry it, and a
+state without one (a fresh scene, an old checkpoint) gets it from the separate pass.
 """
 
 from __future__ import annotations
@@ -57,7 +67,8 @@ class Workspace:
     perm: wp.array
     cell_count: wp.array  # int32 per cell (+ 1): particles per cell, counted by compute_cell_keys
     cell_first: wp.array  # int32 per cell (+ 1): first sorted slot of each cell, the last entry n
-    grad_rho: wp.array
+    grad_rho: wp.array  # vec2 per slot: <grad rho>^L of the step's first force pass (t^n), in this step's order
+    grad_lag: wp.array  # vec2 per slot: the previous step's, gathered into this step's order
     eos: wp.array  # vec4 per slot: (p / rho^2, c, V, rho), kernels.common.eos_values
     drho_dt: wp.array
     accel: wp.array
@@ -83,7 +94,7 @@ class Workspace:
             keys=wp.zeros(2 * n, wp.int32, device=dev), perm=wp.zeros(2 * n, wp.int32, device=dev),
             cell_count=wp.zeros(total_cells + 1, wp.int32, device=dev),
             cell_first=wp.zeros(total_cells + 1, wp.int32, device=dev),
-            grad_rho=wp.zeros(n, wp.vec2, device=dev), eos=wp.zeros(n, wp.vec4, device=dev),
+            grad_rho=wp.zeros(n, wp.vec2, device=dev), grad_lag=wp.zeros(n, wp.vec2, device=dev), eos=wp.zeros(n, wp.vec4, device=dev),
             drho_dt=wp.zeros(n, float, device=dev),
             accel=wp.zeros(n, wp.vec2, device=dev), grad_c=wp.zeros(n, wp.vec2, device=dev),
             div_r=wp.zeros(n, float, device=dev),
@@ -99,8 +110,9 @@ class Workspace:
 # ---------------------------------------------------------------- 1. sort (and the EOS values)
 def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: Workspace, state: State,
                    with_previous: bool = False):
-    """Cell keys of src, radix sort, gather src into dst in cell order (with each slot's EOS values,
-    and the previous-step velocity and density where ``with_previous``), cell ranges of dst."""
+    """Cell keys of src, radix sort, gather src into dst in cell order (with each slot's EOS values, the
+    last gradient grad_rho into grad_lag, and the previous-step velocity and density where
+    ``with_previous``), cell lists of dst."""
     n, dev = model.n, model.device
     ws.cell_count.zero_()
     wp.launch(kn.compute_cell_keys, n, inputs=[src.pos, model.world, src.pid, model.grid_origin, model.params,
@@ -109,13 +121,18 @@ def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: W
     wp.utils.radix_sort_pairs(ws.keys, ws.perm, n, end_bit=ws.key_bits)
     wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), src.pos, src.vel, src.rho,
                                            src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos, dst.vel, dst.rho,
-                                           dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos], device=dev)
+                                           dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos,
+                                           ws.grad_rho, ws.grad_lag], device=dev)
     wp.utils.array_scan(ws.cell_count, ws.cell_first, inclusive=False)
 
 
 # ---------------------------------------------------------------- 2. density-diffusion gradient
+def gradient_in_force_pass(model: Model) -> bool:
+    return model.params.ddt_kind == DDT_RENORMALIZED and model.config.sph.density_gradient == "in_force_pass"
+
+
 def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
-    """<grad rho>^L of the renormalised delta-SPH term; nothing for the other variants."""
+    """<grad rho>^L of the renormalised delta-SPH term into ws.grad_rho; nothing for the other variants."""
     p = model.params
     if p.ddt_kind != DDT_RENORMALIZED:
         return
@@ -125,10 +142,15 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
 
 
 # ---------------------------------------------------------------- 3. forces (continuity, momentum, diffusion, shifting sums)
-def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool):
+def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool,
+           first_pass: bool = False):
+    """The force pass; the step's first (``first_pass``) also sums the density gradient when it is
+    in_force_pass (reading the previous step's, writing this step's)."""
+    with_gradient = first_pass and gradient_in_force_pass(model)
+    grad_in = ws.grad_lag if with_gradient else ws.grad_rho
     wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_first, a.pos, a.vel, ws.eos, a.kind,
-                                               ws.grad_rho, model.params, int(with_shift_terms),
-                                               int(reduce_dt), ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
+                                               grad_in, model.params, int(with_shift_terms),
+                                               int(reduce_dt), int(with_gradient), ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
                                                ws.red_visc, ws.red_vel],
               device=model.device, block_dim=model.config.run.cuda_block_dim)
 
@@ -213,8 +235,9 @@ def rates(model: Model, state: State, ws: Workspace, src: ParticleArrays, dst: P
     """Phases 1-3 at the start of a step: sort src into dst, the density gradient and the forces on dst
     (with the time-step reductions)."""
     sort_particles(model, src, dst, ws, state, with_previous=with_previous)
-    density_gradient(model, dst, ws)
-    forces(model, dst, ws, with_shift_terms=with_shift_terms, reduce_dt=True)
+    if not gradient_in_force_pass(model):
+        density_gradient(model, dst, ws)
+    forces(model, dst, ws, with_shift_terms=with_shift_terms, reduce_dt=True, first_pass=True)
 
 
 def step_symplectic(model: Model, state: State, control: Control, ws: Workspace):

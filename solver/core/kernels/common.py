@@ -39,6 +39,7 @@ class SphParams:
     kernel_norm: float  # Wendland C2 2D normalisation 7 / (4 pi h^2) (1/m^2)
     grad_factor: float  # -5 * kernel_norm / h^2: grad W = r_ij * grad_factor * (1 - q/2)^3
     alpha_visc: float  # Monaghan artificial viscosity alpha
+    alpha_visc_bound: float  # alpha between fluid and boundary particles (alpha times sph.visco_bound_factor)
     eta2: float  # 0.01 h^2 (m^2)
     ddt_kind: int
     ddt_coef: float  # delta * h * c0 (m^2/s)

@@ -1,7 +1,9 @@
 """Particle interaction passes: the renormalised density gradient and the force pass.
 
 Both gather: each thread owns one particle and loops over its neighbours, writing only its own
-results (no atomics on particle data).
+results (no atomics on particle data). The force pass can also sum the renormalised gradient
+(``with_gradient``), exactly as the gradient pass does, so a step needs no separate gradient pass
+(sph.density_gradient, solver.core.step).
 """
 
 import warp as wp
@@ -28,14 +30,15 @@ def continuity_term(mj: float, vij: wp.vec2, gw: wp.vec2) -> float:
 
 @wp.func
 def artificial_viscosity(vr: float, dot_rr2: float, ci: float, cj: float, rhoi: float, rhoj: float,
-                         p: SphParams) -> float:
+                         alpha: float, p: SphParams) -> float:
     """Monaghan's Pi_ij (eq. 4): -alpha cbar mu / rhobar for approaching pairs (v_ij . r_ij < 0), else 0;
-    dot_rr2 = v_ij . r_ij / (r^2 + eta^2), mu = h dot_rr2."""
+    dot_rr2 = v_ij . r_ij / (r^2 + eta^2), mu = h dot_rr2; alpha is p.alpha_visc between fluid
+    particles, p.alpha_visc_bound between fluid and boundary."""
     pi_visc = float(0.0)
     if vr < 0.0:
         cbar = 0.5 * (ci + cj)
         mu = p.h * dot_rr2
-        pi_visc = -p.alpha_visc * cbar * mu / (0.5 * (rhoi + rhoj))
+        pi_visc = -alpha * cbar * mu / (0.5 * (rhoi + rhoj))
     return pi_visc
 
 
@@ -91,6 +94,15 @@ def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
     return r2 * f * vol_j
 
 
+@wp.func
+def renormalized_gradient(m: wp.mat22, g: wp.vec2) -> wp.vec2:
+    """<grad rho>^L = L^-1 g from the sums m = sum (r_j - r_i) (x) grad_i W V_j and g = sum (rho_j - rho_i)
+    grad_i W V_j; renormalised only where the neighbourhood is well conditioned (not at isolated particles)."""
+    if wp.abs(wp.determinant(m)) > 0.01:
+        return wp.inverse(m) * g
+    return g
+
+
 @wp.kernel
 def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int32),
                           pos: wp.array(dtype=wp.vec2d),
@@ -123,19 +135,14 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(d
             # (r_j - r_i) (x) grad_i W V_j
             m += wp.outer(-rij, gw) * vj
             g += gw * ((rhoj - rhoi) * vj)
-    det = wp.determinant(m)
-    # Renormalise only where the neighbourhood is well conditioned (not at isolated particles).
-    if wp.abs(det) > 0.01:
-        grad_rho[i] = wp.inverse(m) * g
-    else:
-        grad_rho[i] = g
+    grad_rho[i] = renormalized_gradient(m, g)
 
 
 @wp.kernel
 def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
                kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams, with_shift_terms: int,
-               reduce_dt: int,
+               reduce_dt: int, with_gradient: int, grad_rho_out: wp.array(dtype=wp.vec2),
                drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
                grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float), red_vel: wp.array(dtype=float)):
@@ -144,6 +151,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int
     Fluid particles see every neighbour; DBC boundary particles take only the continuity term from
     fluid neighbours. Density diffusion acts between fluid pairs. Particles of hinged bodies also
     take the momentum terms from fluid neighbours: m a is then the fluid's force on that particle.
+    The diffusion term reads the gradients ``grad_rho``; with ``with_gradient`` the pass also writes
+    each particle's renormalised gradient at these positions into ``grad_rho_out`` (a different array).
     """
     i = wp.tid()
     xi = pos[i]
@@ -162,6 +171,9 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int
     gc = wp.vec2(0.0, 0.0)
     divr = float(0.0)
     visc_max = float(0.0)
+    sum_gradient = with_gradient != 0 and is_fluid and p.ddt_kind == DDT_RENORMALIZED
+    grad_m = wp.mat22(0.0, 0.0, 0.0, 0.0)
+    grad_g = wp.vec2(0.0, 0.0)
 
     c = cell_of_key(keys[i], p)
     for dz in range(-p.cell_reach, p.cell_reach + 1):
@@ -190,10 +202,16 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int
             vr = wp.dot(vij, rij)
             dot_rr2 = vr / (r2 + p.eta2)
             visc_max = wp.max(visc_max, wp.abs(dot_rr2))
+            alpha = p.alpha_visc_bound
+            if is_fluid and j_fluid:
+                alpha = p.alpha_visc
             acc -= momentum_term(gw, mj, pri, ej[EOS_PRESS],
-                                 artificial_viscosity(vr, dot_rr2, ci, ej[EOS_SOUND], rhoi, rhoj, p))
+                                 artificial_viscosity(vr, dot_rr2, ci, ej[EOS_SOUND], rhoi, rhoj, alpha, p))
             if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
                 drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
+                if sum_gradient:  # the terms of density_gradient_pass, in the same order
+                    grad_m += wp.outer(-rij, gw) * vol_j
+                    grad_g += gw * ((rhoj - rhoi) * vol_j)
             if with_shift_terms != 0 and is_fluid:
                 gc += shifting_gradient_term(gw, vol_j)
                 divr -= shifting_divergence_term(r2, f, vol_j)
@@ -209,3 +227,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int
     if with_shift_terms != 0:
         grad_c[i] = gc
         div_r[i] = divr
+    if with_gradient != 0:
+        if sum_gradient:
+            grad_rho_out[i] = renormalized_gradient(grad_m, grad_g)
+        else:
+            grad_rho_out[i] = wp.vec2(0.0, 0.0)

@@ -67,8 +67,9 @@ def cell_of_key(key: int, p: SphParams) -> wp.vec3i:
 
 
 # Gathers of each particle array into sorted order: dst[i] = src[perm[i]], with the per-slot EOS values
-# the neighbour passes read (so no separate EOS launch), and the previous-step velocity and density only
-# where the integrator keeps them (Verlet; the symplectic predictor writes its own start values).
+# the neighbour passes read (so no separate EOS launch), the last step's density-diffusion gradient, and
+# the previous-step velocity and density only where the integrator keeps them (Verlet; the symplectic
+# predictor writes its own start values).
 @wp.kernel
 def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: int,
                  pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
@@ -77,7 +78,8 @@ def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: in
                  o_pos: wp.array(dtype=wp.vec2d), o_vel: wp.array(dtype=wp.vec2), o_rho: wp.array(dtype=float),
                  o_vel0: wp.array(dtype=wp.vec2), o_rho0: wp.array(dtype=float),
                  o_pid: wp.array(dtype=wp.int32), o_kind: wp.array(dtype=wp.int32),
-                 o_mass: wp.array(dtype=float), eos: wp.array(dtype=wp.vec4)):
+                 o_mass: wp.array(dtype=float), eos: wp.array(dtype=wp.vec4),
+                 grad_rho: wp.array(dtype=wp.vec2), o_grad_rho: wp.array(dtype=wp.vec2)):
     i = wp.tid()
     j = perm[i]
     o_pos[i] = pos[j]
@@ -91,4 +93,5 @@ def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: in
     o_kind[i] = kind[j]
     m = mass[j]
     o_mass[i] = m
+    o_grad_rho[i] = grad_rho[j]
     eos_values(i, r, m, p, eos)

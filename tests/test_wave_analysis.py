@@ -58,3 +58,22 @@ def test_whole_period_window():
     m = wa.whole_periods_window(t, 1.5, 2.2, 9.5)
     span = t[m][-1] - t[m][0] + 0.01
     assert span == pytest.approx(4 * 1.5, abs=0.011)
+
+
+def test_height_loss_per_wavelength_of_a_decaying_wave(monkeypatch):
+    """A progressive wave losing 3 % of its height per wavelength, with a 5 % reflected wave on top:
+    the fit of log H over the profile gauges recovers the loss within 0.5 points and the wavelength."""
+    from types import SimpleNamespace
+
+    L, T = 2.0, 1.2
+    k, w = 2 * np.pi / L, 2 * np.pi / T
+    xs = np.arange(0.25 * L, 3.0 * L, 0.25 * L)
+    scene = SimpleNamespace(period_s=T, wavelength_m=L, depth_m=0.5, height_m=0.1, profile_gauges_x_m=list(xs))
+    monkeypatch.setattr(wa, "arrival_time_s", lambda sc, x: 0.0)
+    t = np.arange(0.0, 12 * T, T / 50)
+    amp = 0.05 * 0.97 ** (xs / L)
+    eta = amp * np.cos(k * xs - w * t[:, None]) + 0.05 * amp * np.cos(k * xs + w * t[:, None])
+    prof = wa.height_profile(t, eta, eta, scene)
+    assert prof["height_loss_per_wavelength"] == pytest.approx(0.03, abs=0.005)
+    assert prof["height_loss_per_wavelength_volume"] == pytest.approx(0.03, abs=0.005)
+    assert prof["wavelength_m"] == pytest.approx(L, rel=0.01)

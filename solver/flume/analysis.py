@@ -81,6 +81,30 @@ def reflection(x_m, amplitudes, k: float) -> dict:
             "condition_number": float(cond)}
 
 
+def incident_decay(x_m, amplitudes, k: float, wavelength_m: float) -> dict:
+    """Loss per wavelength of the incident wave, separated from a reflected one: least squares of
+    A_m = a_I exp(-mu x_m) exp(-i k x_m) + a_R exp(i k x_m) over mu (a scan, then a parabola through the
+    best three), a_I and a_R linear at each mu. Returns the loss 1 - exp(-mu L) and the reflection."""
+    x = np.asarray(x_m, float) - float(np.min(x_m))
+    A = np.asarray(amplitudes, complex)
+
+    def residual(mu):
+        M = np.column_stack([np.exp(-(mu + 1j * k) * x), np.exp(1j * k * x)])
+        coef, *_ = np.linalg.lstsq(M, A, rcond=None)
+        return float(np.sum(np.abs(M @ coef - A) ** 2)), coef
+
+    # Losses from -30 % to +60 % per wavelength.
+    mus = np.linspace(-math.log(1.3), -math.log(0.4), 451) / wavelength_m
+    res = np.array([residual(m)[0] for m in mus])
+    i = int(np.clip(np.argmin(res), 1, len(mus) - 2))
+    r0, r1, r2 = res[i - 1:i + 2]
+    denom = r0 - 2 * r1 + r2
+    mu = mus[i] + (0.5 * (r0 - r2) / denom * (mus[1] - mus[0]) if denom > 0 else 0.0)
+    _, (a_i, a_r) = residual(mu)
+    return {"loss_per_wavelength": float(1 - math.exp(-mu * wavelength_m)),
+            "reflection_coefficient": float(abs(a_r) / abs(a_i)) if abs(a_i) > 0 else float("nan")}
+
+
 def spectral_height(t_s, eta_m) -> tuple[float, float]:
     """Hm0 = 4 sqrt(m0) (m) and peak period Tp (s) of a record, from its periodogram."""
     t = np.asarray(t_s, float)
@@ -126,7 +150,7 @@ def height_profile(t, eta, vol, scene) -> dict:
     sc = scene
     T = sc.period_s
     rows = {"x_m": [], "height_m": [], "height_volume_m": [], "second_harmonic_height_m": []}
-    first = []
+    first, first_v = [], []
     for i, x in enumerate(sc.profile_gauges_x_m):
         w = whole_periods_window(t, T, arrival_time_s(sc, x), t[-1] + 1e-9)
         if w.sum() < 2 or (t[w][-1] - t[w][0]) < 2 * T - 1e-6 or np.isnan(eta[w, i]).any():
@@ -137,6 +161,7 @@ def height_profile(t, eta, vol, scene) -> dict:
         rows["height_volume_m"].append(float(2 * abs(fit_v[1][0])))
         rows["second_harmonic_height_m"].append(float(2 * abs(fit[1][1])))
         first.append(fit[1][0])
+        first_v.append(fit_v[1][0])
     k, d, H = 2 * np.pi / sc.wavelength_m, sc.depth_m, sc.height_m
     rows["stokes_second_harmonic_height_m"] = float(
         2 * k * H**2 / 16 * np.cosh(k * d) * (2 + np.cosh(2 * k * d)) / np.sinh(k * d) ** 3)
@@ -145,6 +170,15 @@ def height_profile(t, eta, vol, scene) -> dict:
     if len(far) >= 2:
         k_meas = wavenumber_from_phase(np.array(rows["x_m"])[far], np.array(first)[far])
         rows["wavelength_m"] = float(2 * np.pi / k_meas)
+    # Height loss per wavelength of the incident wave over the same gauges, the reflected wave (whose
+    # beat with it makes H itself ripple along the tank) separated out (incident_decay).
+    if len(far) >= 3:
+        xs = np.array(rows["x_m"])[far]
+        k_far = 2 * np.pi / rows["wavelength_m"]
+        for amps, name in ((np.array(first)[far], "height_loss_per_wavelength"),
+                           (np.array(first_v)[far], "height_loss_per_wavelength_volume")):
+            rows[name] = incident_decay(xs, amps, k_far, sc.wavelength_m)["loss_per_wavelength"]
+        rows["height_loss_span_m"] = [float(xs[0]), float(xs[-1])]
     return rows
 
 
@@ -194,6 +228,9 @@ def regular_wave_summary(t, eta, eta_v, profile_eta, profile_volume, scene, g: f
     L_stokes = stokes_wavelength(sc.height_m, T, sc.depth_m, g)
     L_open = stokes_wavelength(sc.height_m, T, sc.depth_m, g, closed_flume=False)
     out["wavelength_stokes_m"] = {"closed_flume": L_stokes, "no_return_current": L_open}
+    for key in ("height_loss_per_wavelength", "height_loss_per_wavelength_volume"):
+        if key in prof:
+            out[key] = prof[key]
     if "wavelength_m" in prof:
         out["wavelength_profile_m"] = prof["wavelength_m"]
         out["wavelength_profile_error"] = prof["wavelength_m"] / sc.wavelength_m - 1

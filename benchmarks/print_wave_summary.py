@@ -5,7 +5,8 @@ import sys
 
 KEYS = ["particles", "steps", "wall_time_s", "particle_steps_per_s", "diverged", "wave_height_error",
         "wave_height_error_volume", "mean_level_structure_m", "mean_level_structure_volume_m",
-        "wavelength_error", "reflection_coefficient", "second_harmonic_ratio", "analysis_periods"]
+        "wavelength_error", "reflection_coefficient", "second_harmonic_ratio", "analysis_periods",
+        "height_loss_per_wavelength", "height_loss_per_wavelength_volume"]
 
 for path in sys.argv[1:]:
     try:

@@ -4,12 +4,16 @@
                   [--control-interval-s S] [--episodes N] [--warmup-s S] [--warm-phases K] [--device cpu|cuda] [--out DIR] [--seed N]
     owsc evaluate CONFIG --policy classical --nu-out NU --nu-back NU [same options]
     owsc evaluate CONFIG --policy RUN_DIR [--set K=V ...] [--episode-s S] [--episodes N] [--seed N] ...
+    owsc evaluate ... --episodes N --backend ray [--address ADDRESS]
 
 ``classical``: agents.controllers.SwitchedDamping. RUN_DIR: a model saved by owsc train (or a .zip in
 it), predicting deterministically; the env is the run's (its control interval, damping range and map,
 warm phases, warm-up and overrides, then ``--set``), so the same seed repeats the same episodes.
 
-Every step goes through ``env.step`` (the same path an agent takes). Writes into --out:
+Episode k starts from ``reset(seed = --seed + k)``. With ``--backend ray`` each episode is a Ray task
+of its own (one GPU with ``--device cuda``, else one CPU; agents.ray_tasks retries lost workers and
+reports it), building the same env from the warm-start cache; the outputs are those of the local
+backend, episode for episode. Every step goes through ``env.step`` (the same path an agent takes). Writes into --out:
 ``timeseries.csv`` (one row per control step: episode, episode time, action, damping, flap angle and
 rate at the step's end, mean PTO power over the step per flap, reward), ``summary.json`` (per episode
 and over all: mean power per flap over the whole wave periods that end the episode, capture factor,
@@ -24,6 +28,7 @@ import math
 import sys
 import time
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -49,7 +54,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--cache-dir", default=None, help="warm-start cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--device", choices=("cpu", "cuda"), default=None, help="default: CUDA when present")
     p.add_argument("--out", default=None, help="new or empty folder (default runs/evaluate/<config>/<timestamp>)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the first reset (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="episode k is reset with seed + k (default 0)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="local: the episodes one after another here; ray: one Ray task per episode, each on one GPU "
+                        "(--device cuda) or one CPU (agents.ray_tasks)")
+    p.add_argument("--address", default=None, help="ray: the cluster to join (default: start a local one)")
     return p
 
 
@@ -72,6 +81,13 @@ def _check(args, parser) -> None:
     for name in ("episodes", "warm_phases"):
         if getattr(args, name) < 1:
             parser.error(f"argument --{name.replace('_', '-')}: must be >= 1, got {getattr(args, name)}")
+    if args.address is not None and args.backend != "ray":
+        parser.error("argument --address: only with --backend ray")
+    if args.backend == "ray":
+        try:
+            import ray  # noqa: F401
+        except ImportError:
+            parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
 
 
 def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) -> tuple[np.ndarray, list[float]]:
@@ -129,15 +145,22 @@ def run_episode(env, policy, seed: int | None, episode: int) -> tuple[list[dict]
     return rows, summary
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = _parser()
-    args = parser.parse_args(argv)
-    _check(args, parser)
+@dataclass
+class Evaluation:
+    """What one process needs to run episodes: the env, the policy and what the summary records."""
 
+    env: object
+    policy: object
+    notes: list
+    env_kw: dict
+    overrides: list
+
+
+def make_evaluation(args, parser) -> Evaluation:
+    """The env and the policy of ``args`` (bad input: ``parser.error``, naming the argument)."""
     import gymnasium as gym
 
     import owsc_env  # noqa: F401  (registers the env)
-    from solver.running import output
     from solver.errors import ConfigError
 
     from .policies import ConstantDamping, SB3Policy
@@ -170,8 +193,6 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
     notes = [str(w.message) for w in caught]
-    for note in notes:
-        print(f"warning: {note}", file=sys.stderr)
     if model is not None:
         try:
             model.check_env(env)
@@ -184,26 +205,68 @@ def main(argv: list[str] | None = None) -> int:
         policy = SwitchedDamping.for_env(env, args.nu_out, args.nu_back)
     else:
         policy = ConstantDamping(args.damping, env)
-    u = env.unwrapped
+    return Evaluation(env, policy, notes, env_kw, overrides)
+
+
+def episode_seed(args, k: int) -> int:
+    """Episode k starts from reset(seed = --seed + k), so any backend, in any order, repeats it."""
+    return args.seed + k
+
+
+def ray_episode(argv: list[str], k: int) -> tuple[list[dict], dict]:
+    """A Ray task: episode k of the evaluation ``argv`` describes, in a process of its own."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    ev = make_evaluation(args, parser)
+    return run_episode(ev.env, ev.policy, episode_seed(args, k), k)
+
+
+def _episodes_on_ray(argv: list[str], args, device: str) -> list[tuple[list[dict], dict]]:
+    from .ray_tasks import map_tasks
+
+    def on_lost(k, reason):
+        return [], {"episode": k, "warm_phase": None, "steps": 0, "solver_steps": 0, "episode_s": 0.0,
+                    "energy_j": None, "power_window_s": [], "mean_power_w": None, "capture_factor": None,
+                    "capture_factor_episode": None, "wall_time_s": 0.0, "diverged": True, "divergence": reason}
+
+    results = dict(map_tasks(ray_episode, [(argv, k) for k in range(args.episodes)], device,
+                             lambda k: f"episode {k}", on_lost, args.address, command="owsc evaluate"))
+    return [results[k] for k in range(args.episodes)]
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
+    _check(args, parser)
+    from solver.running import output
+
+    ev = make_evaluation(args, parser)  # here too with Ray: bad input stops before any task, and the warm start is cached
+    env, u = ev.env, ev.env.unwrapped
+    for note in ev.notes:
+        print(f"warning: {note}", file=sys.stderr)
     try:  # after the env is made, so that bad input leaves no folder
         out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/evaluate")
     except FileExistsError as e:
         parser.error(f"argument --out: {e}")
 
-    rows, episodes = [], []
-    for k in range(args.episodes):
-        r, s = run_episode(env, policy, args.seed if k == 0 else None, k)
-        rows += r
-        episodes.append(s)
+    if args.backend == "ray":
+        device = "cuda" if u.sim.device_name.startswith("cuda") else "cpu"  # the workers use what the driver found
+        done = _episodes_on_ray(argv + ["--device", device], args, device)
+    else:
+        done = [run_episode(env, ev.policy, episode_seed(args, k), k) for k in range(args.episodes)]
+    rows = [r for episode_rows, _ in done for r in episode_rows]
+    episodes = [e for _, e in done]
     output.write_csv(out / "timeseries.csv", rows)
-    cf = [e["capture_factor"] for e in episodes if e["capture_factor"] is not None]
+    finished = [e for e in episodes if e["mean_power_w"] is not None]
+    cf = [e["capture_factor"] for e in finished if e["capture_factor"] is not None]
     summary = {"policy": args.policy, "damping": args.damping, "nu_out": args.nu_out, "nu_back": args.nu_back,
-               "episodes": episodes,
-               "mean_power_w": np.mean([e["mean_power_w"] for e in episodes], axis=0).tolist(),
+               "episodes": episodes, "backend": args.backend,
+               "mean_power_w": np.mean([e["mean_power_w"] for e in finished], axis=0).tolist() if finished else None,
                "capture_factor": float(np.mean(cf)) if cf else None,
                "incident_energy_flux_w_m": u.tanks.flux_w_m, "wave_period_s": u.tanks.scene.period_s,
-               "clean_window_s": u.clean_window_s, "warnings": notes,
-               "env": {**env_kw, "overrides": overrides, "warmup_s": u.tanks.warmup_s, "seed": args.seed,
+               "clean_window_s": u.clean_window_s, "warnings": ev.notes,
+               "env": {**ev.env_kw, "overrides": ev.overrides, "warmup_s": u.tanks.warmup_s, "seed": args.seed,
                        "device": u.sim.device_name},
                "power_note": "mean over the whole wave periods ending at the episode's end, from the PTO energy counter",
                "config": u.sim.config.to_dict()}
@@ -212,15 +275,16 @@ def main(argv: list[str] | None = None) -> int:
         from .episode_plot import plot_episode
     except ImportError:  # matplotlib missing: the figure is optional
         plot_episode = None
-    if plot_episode is not None:
+    if plot_episode is not None and rows:
         output.write_png(out / "episode.png", plot_episode(rows, u.action_space.shape[0]))
 
     print(f"{'episode':>7} {'phase':>5} {'steps':>5} {'P_mean W/m':>24} {'CF':>7} {'wall s':>7}")
     for e in episodes:
-        p = " ".join(f"{v:.4g}" for v in e["mean_power_w"])
+        p = " ".join(f"{v:.4g}" for v in e["mean_power_w"]) if e["mean_power_w"] is not None else "-"
         cf_text = f"{e['capture_factor']:.4f}" if e["capture_factor"] is not None else "-"
-        print(f"{e['episode']:>7} {e['warm_phase']:>5} {e['steps']:>5} {p:>24} {cf_text:>7} {e['wall_time_s']:>7.2f}"
-              + ("  DIVERGED" if e["diverged"] else ""))
+        phase = e["warm_phase"] if e["warm_phase"] is not None else "-"
+        print(f"{e['episode']:>7} {phase:>5} {e['steps']:>5} {p:>24} {cf_text:>7} {e['wall_time_s']:>7.2f}"
+              + ("  DIVERGED " + e["divergence"] if e["diverged"] else ""))
     print(f"wrote {out}")
     return 1 if any(e["diverged"] for e in episodes) else 0
 

@@ -173,17 +173,9 @@ def schema(max_flaps: int):
 
 def write_table(out: Path, rows: list[dict], sch) -> None:
     """results.parquet and results.csv, each written whole to a temporary name and renamed."""
-    import pyarrow as pa
-    import pyarrow.csv as pacsv
-    import pyarrow.parquet as pq
-
     from solver.running import output
 
-    table = pa.Table.from_pylist(rows, schema=sch)
-    for name, write in ((CSV, pacsv.write_csv), (TABLE, pq.write_table)):
-        sink = pa.BufferOutputStream()
-        write(table, sink)
-        output.write_bytes(out / name, sink.getvalue().to_pybytes())
+    output.write_table(out / TABLE, out / CSV, rows, sch)
 
 
 def read_rows(out: Path) -> list[dict]:

@@ -84,3 +84,20 @@ def test_evaluate_address_needs_the_ray_backend(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         evaluate_main([TINY, "--damping", "0.5", "--device", "cpu", "--address", "auto", "--out", str(tmp_path / "x")])
     assert exc.value.code == 2 and "--address" in capsys.readouterr().err
+
+
+def test_train_many_on_ray_retries_a_lost_run_and_tables_every_run(tmp_path, cluster, capsys):
+    import warnings
+
+    from agents.train_many import main as many_main
+
+    argv = [TINY, "--algo", "ppo", "--agent-config", "configs/agents/tiny.yaml", "--timesteps", "32", "--seeds", "0", "1",
+            "--set", "run.block_steps=8", "--device", "cpu", "--cache-dir", str(tmp_path / "cache"),
+            "--backend", "ray", "--out", str(tmp_path / "many")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert many_main(argv) == 0
+    assert cluster.exists() and "retry 1 of 2 for run" in capsys.readouterr().err
+    rows = pq.read_table(tmp_path / "many" / "runs.parquet").to_pylist()
+    assert sorted(r["run"] for r in rows) == ["ppo_seed0", "ppo_seed1"]
+    assert all(r["finished"] and r["num_timesteps"] == 32 and r["exit_code"] == 0 for r in rows)

@@ -60,3 +60,38 @@ def test_saved_model_evaluates_reproducibly(run, tmp_path):
         energies.append([e["energy_j"] for e in s["episodes"]])
         assert s["env"]["control_interval_s"] == 0.01  # the model's env, not evaluate's defaults
     assert energies[0] == energies[1] and energies[0][0][0] > 0
+
+
+def test_train_many_runs_the_product_once_and_skips_finished_runs(tmp_path, capsys):
+    """owsc train-many: seeds x parameter values as owsc train runs, one table; run again, nothing is redone."""
+    import pyarrow.parquet as pq
+
+    from agents.train_many import main as many_main
+
+    argv = [TINY, "--algo", "ppo", "--agent-config", "configs/agents/tiny.yaml", "--timesteps", "32", "--seeds", "0", "1",
+            "--param", "gamma=0.9,0.99", "--set", "run.block_steps=8", "--device", "cpu",
+            "--cache-dir", str(tmp_path / "cache"), "--out", str(tmp_path / "many")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert many_main(argv) == 0
+        rows = pq.read_table(tmp_path / "many" / "runs.parquet").to_pylist()
+        assert sorted(r["run"] for r in rows) == ["ppo_seed0_gamma-0.9", "ppo_seed0_gamma-0.99", "ppo_seed1_gamma-0.9",
+                                                   "ppo_seed1_gamma-0.99"]
+        assert all(r["finished"] and r["num_timesteps"] == 32 and r["exit_code"] == 0 for r in rows)
+        cfg = (tmp_path / "many" / "runs" / "ppo_seed1_gamma-0.99" / "config.yaml").read_text()
+        assert "gamma: 0.99" in cfg and "seed: 1" in cfg
+        capsys.readouterr()
+        assert many_main(argv) == 0
+        assert "4 finished before, 0 to train" in capsys.readouterr().err
+        assert pq.read_table(tmp_path / "many" / "runs.parquet").to_pylist() == rows
+
+
+@pytest.mark.parametrize("argv, name", [(["--param", "no_such_key=1,2"], "--param"), (["--param", "gamma"], "--param"),
+                                        (["--seeds", "1", "1"], "--seeds"), (["--address", "auto"], "--address")])
+def test_train_many_bad_input_names_the_argument(tmp_path, argv, name, capsys):
+    from agents.train_many import main as many_main
+
+    with pytest.raises(SystemExit) as exc:
+        many_main([TINY, "--algo", "ppo", "--agent-config", "configs/agents/tiny.yaml", "--out", str(tmp_path / "x"), *argv])
+    assert exc.value.code == 2 and name in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()

@@ -68,6 +68,20 @@ class MissingColumns(ValueError):
     """A CSV file lacks columns a reader asked for (a value that is not a number is a plain ValueError)."""
 
 
+def write_table(parquet_path: Path, csv_path: Path, rows: list[dict], schema=None) -> None:
+    """One table as Parquet and CSV (pyarrow; the schema inferred from the rows unless given), each
+    written whole to a temporary name and renamed."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    table = pa.Table.from_pylist(rows, schema=schema)
+    for path, write in ((csv_path, pacsv.write_csv), (parquet_path, pq.write_table)):
+        sink = pa.BufferOutputStream()
+        write(table, sink)
+        write_bytes(Path(path), sink.getvalue().to_pybytes())
+
+
 def read_csv_columns(path: Path, columns: list[str]) -> dict[str, np.ndarray]:
     """The named columns of a CSV file written by write_csv, as float arrays. A missing column (or an
     empty file) raises MissingColumns naming the file and the columns."""

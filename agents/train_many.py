@@ -1,0 +1,175 @@
+"""``owsc train-many``: several ``owsc train`` runs (seeds x hyperparameter values), locally or on Ray, one table.
+
+    owsc train-many CONFIG --algo ppo|sac --seeds 0 1 2 [--param KEY=V1,V2 ...] [--timesteps N]
+                    [--agent-config configs/agents/owsc.yaml] [--num-envs N] [--set K=V ...] [--device cpu|cuda]
+                    [--torch-device cpu|cuda] [--cache-dir DIR] [--out DIR] [--backend local|ray] [--address A]
+
+The runs are the product of ``--seeds`` and the values of each ``--param`` (a key of the algorithm's
+section of the agent config, e.g. ``learning_rate=0.0003,0.001`` or ``gamma=0.9,0.99``; values read as
+YAML). Each run is an ordinary ``owsc train`` folder ``OUT/runs/<name>/`` trained on the agent config
+``OUT/agent_configs/<variant>.yaml`` (the base config with that variant's values). With ``--backend ray``
+each run is one Ray task with one GPU (``--device cuda``) or one CPU (agents.ray_tasks: lost workers
+are retried and reported). ``OUT/runs.parquet`` (and ``runs.csv``) has one row per run: name, seed,
+the parameter values, steps done and targeted, finished, wall time, tank-steps/s, the recent mean
+episode capture factor, device, exit code; it is rewritten after every run. A killed command is
+simply run again: finished runs are skipped, an interrupted one continues with ``owsc train --resume``.
+Exit 0 when every run finished, 1 otherwise, 2 on bad input (naming the argument).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="owsc train-many", description=__doc__.split("\n\n")[0])
+    p.add_argument("config", help="a flap scene (case: waves, flaps.count >= 1)")
+    p.add_argument("--algo", choices=("ppo", "sac"), required=True)
+    p.add_argument("--seeds", type=int, nargs="+", default=[0], help="seeds of the runs (default 0)")
+    p.add_argument("--param", action="append", default=[], metavar="KEY=V1,V2",
+                   help="values of one hyperparameter of the algorithm's section (repeatable: their product)")
+    p.add_argument("--agent-config", default="configs/agents/owsc.yaml")
+    p.add_argument("--timesteps", type=int, default=None)
+    p.add_argument("--num-envs", type=int, default=None)
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--device", choices=("cpu", "cuda"), default=None)
+    p.add_argument("--torch-device", default="cpu")
+    p.add_argument("--cache-dir", default=None)
+    p.add_argument("--out", required=True, help="folder of the runs and their table (reused to resume)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local")
+    p.add_argument("--address", default=None, help="ray: the cluster to join (default: start a local one)")
+    return p
+
+
+def parse_params(specs: list[str], algo: str, section: dict, parser) -> list[tuple[str, list]]:
+    """(key, values) of each --param; a key must be in the agent config's section or be a keyword of
+    the SB3 algorithm's class."""
+    import inspect
+
+    from .train import algo_class
+
+    known = set(section) | set(inspect.signature(algo_class(algo).__init__).parameters) - {"self", "env", "policy"}
+    params = []
+    for spec in specs:
+        key, sep, values = spec.partition("=")
+        if not sep or not key or not values:
+            parser.error(f"argument --param: expected KEY=V1,V2,..., got {spec!r}")
+        if key not in known:
+            parser.error(f"argument --param: {key!r} is neither in the agent config's {algo} section nor a keyword of "
+                         f"SB3's {algo.upper()} (known: {', '.join(sorted(known))})")
+        params.append((key, [yaml.safe_load(v) for v in values.split(",")]))
+    return params
+
+
+def _variant_name(values: dict) -> str:
+    return "_".join(f"{k}-{v}" for k, v in values.items()).replace("/", "-").replace(" ", "") or "base"
+
+
+def _train_task(run: str, fresh_argv: list[str], resume_argv: list[str]) -> int:
+    """One run: a fresh owsc train, or its --resume where the folder already holds one (a retried task
+    whose worker died mid-run continues it)."""
+    from .train import main as train_main
+
+    try:
+        return train_main(resume_argv if (Path(run) / "config.yaml").is_file() else fresh_argv)
+    except SystemExit as e:  # bad input inside a run (the driver checks what it can first)
+        return int(e.code or 0)
+
+
+def _row(run: Path, name: str, seed: int, values: dict, code: int | None) -> dict:
+    s = json.loads((run / "summary.json").read_text()) if (run / "summary.json").is_file() else {}
+    device = ""
+    if (run / "config.yaml").is_file():
+        cmds = (yaml.safe_load((run / "config.yaml").read_text()) or {}).get("commands") or [{}]
+        device = cmds[-1].get("device", "")
+    return {"run": name, "seed": seed, **{f"param_{k}": str(v) for k, v in values.items()},
+            "num_timesteps": s.get("num_timesteps"), "target_timesteps": s.get("target_timesteps"),
+            "finished": bool(s.get("finished")), "wall_time_s": s.get("wall_time_s"),
+            "tank_steps_per_s": s.get("tank_steps_per_s"), "recent_mean_capture_factor": s.get("recent_mean_capture_factor"),
+            "device": device, "exit_code": code}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    from . import agent_config
+
+    if args.address is not None and args.backend != "ray":
+        parser.error("argument --address: only with --backend ray")
+    if args.backend == "ray":
+        try:
+            import ray  # noqa: F401
+        except ImportError:
+            parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
+    if len(set(args.seeds)) != len(args.seeds):
+        parser.error(f"argument --seeds: repeated seed in {args.seeds}")
+    try:
+        with open(args.agent_config) as f:
+            base = yaml.safe_load(f)
+        section = agent_config.load(args.agent_config, args.algo)["hyperparams"]
+    except (OSError, ValueError) as e:
+        parser.error(f"argument --agent-config: {e}")
+    params = parse_params(args.param, args.algo, section, parser)
+
+    from solver.running import output
+
+    out = Path(args.out)
+    (out / "agent_configs").mkdir(parents=True, exist_ok=True)
+    jobs = []  # (name, seed, values, train argv)
+    for combo in itertools.product(*[[(k, v) for v in vals] for k, vals in params]):
+        values = dict(combo)
+        doc = json.loads(json.dumps(base))  # a deep copy of plain YAML data
+        doc[agent_config.ENV_ID][args.algo].update(values)
+        variant = _variant_name(values)
+        cfg_path = out / "agent_configs" / f"{variant}.yaml"
+        output.write_text(cfg_path, yaml.safe_dump(doc, sort_keys=False))
+        for seed in args.seeds:
+            name = f"{args.algo}_seed{seed}" + ("" if not values else f"_{variant}")
+            run = out / "runs" / name
+            common = (["--timesteps", str(args.timesteps)] if args.timesteps else []) + ["--no-progress"]
+            if args.device:
+                common += ["--device", args.device]
+            fresh = [args.config, "--algo", args.algo, "--agent-config", str(cfg_path), "--seed", str(seed),
+                     "--out", str(run), "--torch-device", args.torch_device, *common]
+            fresh += [a for o in args.overrides for a in ("--set", o)]
+            fresh += ["--num-envs", str(args.num_envs)] if args.num_envs else []
+            fresh += ["--cache-dir", args.cache_dir] if args.cache_dir else []
+            resume = ["--resume", str(run), "--torch-device", args.torch_device] + common
+            done = (run / "summary.json").is_file() and json.loads((run / "summary.json").read_text()).get("finished")
+            jobs.append((name, seed, values, None if done else (str(run), fresh, resume)))
+
+    codes = {name: (0 if task is None else None) for name, _, _, task in jobs}
+
+    def write_table():
+        rows = [_row(out / "runs" / name, name, seed, values, codes[name]) for name, seed, values, _ in jobs]
+        output.write_table(out / "runs.parquet", out / "runs.csv", rows)
+
+    todo = [(i, j) for i, j in enumerate(jobs) if j[3] is not None]
+    print(f"owsc train-many: {len(jobs)} runs, {len(jobs) - len(todo)} finished before, {len(todo)} to train", file=sys.stderr)
+    if args.backend == "ray":
+        from .ray_tasks import map_tasks
+
+        device = args.device or "cuda"
+        finished = map_tasks(_train_task, [j[3] for _, j in todo], device, lambda k: f"run {todo[k][1][0]}",
+                             lambda k, reason: 1, args.address, command="owsc train-many")
+        for k, code in finished:
+            codes[todo[k][1][0]] = code
+            write_table()
+    else:
+        for _, (name, _, _, task) in todo:
+            codes[name] = _train_task(*task)
+            write_table()
+    write_table()
+    bad = [n for n, c in codes.items() if c not in (0,)]
+    print(f"wrote {out / 'runs.csv'}" + (f"; not finished: {', '.join(bad)}" if bad else ""))
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -3,7 +3,7 @@
 # case (sealed, H/dp 15) with both, so a speed change is checked against its answer.
 # Usage on the GPU machine: bash benchmarks/gpu_speed.sh OUTDIR OLD_TREE.tar [KEY=VALUE ...]
 #   (a tree: `git archive COMMIT solver configs pyproject.toml`). Each KEY=VALUE names a variant of
-#   this tree (`--set KEY=VALUE`) that is benchmarked and run on the flap case as well.
+#   this tree (`--set KEY=VALUE`) that is benchmarked (and run on the flap case with FLAP_VARIANTS=1).
 #   bench: 10k (one small tank: steps/s), 250k, 1M, 4M particles, 300 timed steps; this tree also with
 #   --profile at 1M (GPU time per kernel per step).
 set -uo pipefail
@@ -25,9 +25,11 @@ mkdir -p /tmp/old_tree && tar -xf "$old_tar" -C /tmp/old_tree
   echo "== this tree: profile 1M";             bench --sizes 1m --steps 50 --profile --out "$out/profile_new.json"
   ( cd /tmp/old_tree && echo "== old tree: bench" && bench --sizes 10k,250k,1m,4m --out "$out/bench_old.json" )
   echo "== this tree: sealed WC4 H/dp 15";     flap "$out/runs/new"
-  for v in "$@"; do
-    echo "== this tree, $v: sealed WC4 H/dp 15"; flap "$out/runs/${v//[^a-z0-9]/_}" --set "$v"
-  done
+  if [ -n "${FLAP_VARIANTS:-}" ]; then
+    for v in "$@"; do
+      echo "== this tree, $v: sealed WC4 H/dp 15"; flap "$out/runs/${v//[^a-z0-9]/_}" --set "$v"
+    done
+  fi
   ( cd /tmp/old_tree && echo "== old tree: sealed WC4 H/dp 15" && flap "$out/runs/old" )
 } 2>&1 | tee "$out/session.txt"
 find "$out/runs" -name "particles_final.npz" -delete

@@ -54,7 +54,8 @@ def parse_params(specs: list[str], algo: str, section: dict, parser) -> list[tup
 
     from .train import algo_class
 
-    known = set(section) | set(inspect.signature(algo_class(algo).__init__).parameters) - {"self", "env", "policy"}
+    signature = inspect.signature(algo_class(algo).__init__).parameters
+    known = set(section) | {k for k in signature if not k.startswith("_")} - {"self", "env", "policy"}
     params = []
     for spec in specs:
         key, sep, values = spec.partition("=")

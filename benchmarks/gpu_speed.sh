@@ -5,7 +5,7 @@
 #   (a tree: `git archive COMMIT solver configs pyproject.toml`). Each KEY=VALUE names a variant of
 #   this tree (`--set KEY=VALUE`) that is benchmarked (and run on the flap case with FLAP_VARIANTS=1).
 #   bench: 10k (one small tank: steps/s), 250k, 1M, 4M particles, 300 timed steps; this tree also with
-#   --profile at 1M (GPU time per kernel per step).
+#   --profile at 1M (GPU time per kernel per step). NO_OLD_FLAP=1 skips the old tree's flap run.
 set -uo pipefail
 out=${1:?output folder}; old_tar=${2:?old tree tar}; shift 2
 mkdir -p "$out/runs"
@@ -30,7 +30,7 @@ mkdir -p /tmp/old_tree && tar -xf "$old_tar" -C /tmp/old_tree
       echo "== this tree, $v: sealed WC4 H/dp 15"; flap "$out/runs/${v//[^a-z0-9]/_}" --set "$v"
     done
   fi
-  ( cd /tmp/old_tree && echo "== old tree: sealed WC4 H/dp 15" && flap "$out/runs/old" )
+  [ -z "${NO_OLD_FLAP:-}" ] && ( cd /tmp/old_tree && echo "== old tree: sealed WC4 H/dp 15" && flap "$out/runs/old" )
 } 2>&1 | tee "$out/session.txt"
 find "$out/runs" -name "particles_final.npz" -delete
 find "$out/runs" -name "*.vtk" -delete

@@ -45,11 +45,12 @@ CONTROL_FIELDS = ("motion_kind", "pto_damping", "amp", "omega", "phase", "ramp_s
 @dataclass
 class TankSnapshot:
     """One tank's complete state on the device: particles in their slot order (ids local to the tank),
-    its cell lists (cell_first of its cells, slots local to the tank), the density-diffusion gradient
-    of its last step, body state, Control rows, clock row [t, dt, t_end] and step count."""
+    its cell ranges, the density-diffusion gradient of its last step, body state, Control rows, clock
+    row [t, dt, t_end] and step count."""
 
     particles: ParticleArrays
-    cell_first: wp.array
+    cell_start: wp.array
+    cell_end: wp.array
     grad_rho: wp.array
     bodies: dict  # BODY_STATE_FIELDS -> array of bodies_per_tank rows
     control: dict  # CONTROL_FIELDS -> array of bodies_per_tank rows
@@ -63,7 +64,8 @@ class TankSnapshot:
     def to_numpy(self) -> dict[str, np.ndarray]:
         """Host copy, keyed like :meth:`Simulator.save_state` (for ``np.savez``)."""
         out = {f"particles.{k}": getattr(self.particles, k).numpy().copy() for k in self.particles.names()}
-        out["cells.first"] = self.cell_first.numpy().copy()
+        out["cells.start"] = self.cell_start.numpy().copy()
+        out["cells.end"] = self.cell_end.numpy().copy()
         out["workspace.grad_rho"] = self.grad_rho.numpy().copy()
         out.update({f"state.{k}": v.numpy().copy() for k, v in self.bodies.items()})
         out.update({f"control.{k}": v.numpy().copy() for k, v in self.control.items()})
@@ -320,7 +322,7 @@ class Simulator:
             self._gauge_c = wp.zeros((m.n_tanks * len(gauges_x_m), len(z)), float, device=m.device)
         a, ws = self.state.particles, self.ws
         wp.launch(gauge_colour, self._gauge_c.shape,
-                  inputs=[self._gauge_x, self._gauge_zs, len(gauges_x_m), m.grid_origin, ws.cell_first,
+                  inputs=[self._gauge_x, self._gauge_zs, len(gauges_x_m), m.grid_origin, ws.cell_start, ws.cell_end,
                           a.pos, a.rho, a.mass, a.kind, m.params, self._gauge_c], device=m.device)
         c = self._gauge_c.numpy().astype(np.float64)
         return self._gauge_z, c.reshape(m.n_tanks, len(gauges_x_m), -1)
@@ -408,7 +410,8 @@ class Simulator:
         m, s, c, ws = self.model, self.state, self.control, self.ws
         nb = m.bodies_per_tank
         blocks = [(f"particles.{k}", getattr(s.particles, k), m.n_per_tank) for k in s.particles.names()]
-        blocks += [("cells.first", ws.cell_first, m.params.ncells), ("workspace.grad_rho", ws.grad_rho, m.n_per_tank)]
+        blocks += [("cells.start", ws.cell_start, m.params.ncells), ("cells.end", ws.cell_end, m.params.ncells),
+                   ("workspace.grad_rho", ws.grad_rho, m.n_per_tank)]
         blocks += [(f"state.{k}", getattr(s, k), nb) for k in BODY_STATE_FIELDS]
         blocks += [(f"control.{k}", getattr(c, k), nb) for k in CONTROL_FIELDS]
         blocks += [("state.clock", s.clock, 1), ("state.steps", s.steps, 1)]
@@ -421,7 +424,8 @@ class Simulator:
 
     def _snapshot_arrays(self, arrays: dict) -> TankSnapshot:
         p = ParticleArrays(**{k: arrays[f"particles.{k}"] for k in PARTICLE_FIELDS})
-        return TankSnapshot(particles=p, cell_first=arrays["cells.first"], grad_rho=arrays["workspace.grad_rho"],
+        return TankSnapshot(particles=p, cell_start=arrays["cells.start"], cell_end=arrays["cells.end"],
+                            grad_rho=arrays["workspace.grad_rho"],
                             bodies={k: arrays[f"state.{k}"] for k in BODY_STATE_FIELDS},
                             control={k: arrays[f"control.{k}"] for k in CONTROL_FIELDS},
                             clock=arrays["state.clock"], steps=arrays["state.steps"])
@@ -438,7 +442,8 @@ class Simulator:
             arrays[name] = dst
         # Indices into the particle arrays become local to the tank.
         wp.launch(tanks.shift_ids, npt, inputs=[arrays["particles.pid"], 0, -w * npt], device=dev)
-        wp.launch(tanks.shift_cell_ranges, m.params.ncells, inputs=[arrays["cells.first"], 0, -w * npt], device=dev)
+        wp.launch(tanks.shift_cell_ranges, m.params.ncells, inputs=[arrays["cells.start"], arrays["cells.end"], 0, -w * npt],
+                  device=dev)
         return self._snapshot_arrays(arrays)
 
     def restore_tank(self, tank: int, snap: TankSnapshot) -> None:
@@ -447,7 +452,8 @@ class Simulator:
         m, dev = self.model, self.model.device
         npt = m.n_per_tank
         arrays = {f"particles.{k}": getattr(snap.particles, k) for k in snap.particles.names()}
-        arrays.update({"cells.first": snap.cell_first, "workspace.grad_rho": snap.grad_rho, "state.clock": snap.clock,
+        arrays.update({"cells.start": snap.cell_start, "cells.end": snap.cell_end, "workspace.grad_rho": snap.grad_rho,
+                       "state.clock": snap.clock,
                        "state.steps": snap.steps})
         arrays.update({f"state.{k}": v for k, v in snap.bodies.items()})
         arrays.update({f"control.{k}": v for k, v in snap.control.items()})
@@ -460,7 +466,7 @@ class Simulator:
             _copy_rows(arr, w * rows, arrays[name], 0, rows)
         wp.launch(tanks.shift_ids, npt, inputs=[self.state.particles.pid, w * npt, w * npt], device=dev)
         wp.launch(tanks.shift_cell_ranges, m.params.ncells,
-                  inputs=[self.ws.cell_first, w * m.params.ncells, w * npt], device=dev)
+                  inputs=[self.ws.cell_start, self.ws.cell_end, w * m.params.ncells, w * npt], device=dev)
         wp.launch(tanks.clear_failure, 4, inputs=[self.ws.fail_info, self.ws.fail_vals, w], device=dev)
 
     def tank_snapshot_from_numpy(self, arrays: dict[str, np.ndarray]) -> TankSnapshot:

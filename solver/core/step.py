@@ -2,11 +2,10 @@
 
 Phases (function: kernel):
 
-1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also counts the
-                       particles per cell), radix sort, gather_state
+1. sort                ``sort_particles``: neighbours.compute_cell_keys (which also clears the cell
+                       ranges), radix sort, gather_state
                        (which also writes each slot's EOS record: p / rho^2, c, V, rho, and carries
-                       the last density-diffusion gradient), and the cell lists: an exclusive scan
-                       of the counts (cell_first).
+                       the last density-diffusion gradient), find_cell_ranges.
                        Also the first check: a particle outside its tank's grid.
 2. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
                        delta-SPH with sph.density_gradient = separate_pass only).
@@ -14,7 +13,8 @@ Phases (function: kernel):
                        terms (continuity, momentum with artificial viscosity, density diffusion, and
                        the shifting sums), each one ``@wp.func`` in kernels/interactions.py; the
                        step's first pass also sums the density-diffusion gradient (in_force_pass).
-4. time step           ``time_step``: integrate.compute_time_step (each tank's dt; a collapsed dt is a failure).
+4. time step           ``time_step``: integrate.reduce_time_step_slots, compute_time_step (each tank's dt;
+                       a collapsed dt is a failure).
 5. bodies              ``bodies``: integrate.prescribed_body_motion (paddle), then bodies.hinge_torque_terms
                        and hinge_update (flaps; it sums its torque terms in id order).
 6. integrate           ``predictor`` / ``corrector`` / ``verlet``: the particle update; the predictor
@@ -65,8 +65,8 @@ class Workspace:
     alt: ParticleArrays  # second particle buffer, target of the predictor's sort
     keys: wp.array  # int32, 2n (radix sort needs twice the count)
     perm: wp.array
-    cell_count: wp.array  # int32 per cell (+ 1): particles per cell, counted by compute_cell_keys
-    cell_first: wp.array  # int32 per cell (+ 1): first sorted slot of each cell, the last entry n
+    cell_start: wp.array
+    cell_end: wp.array
     grad_rho: wp.array  # vec2 per slot: <grad rho>^L of the step's first force pass (t^n), in this step's order
     grad_lag: wp.array  # vec2 per slot: the previous step's, gathered into this step's order
     eos: wp.array  # vec4 per slot: (p / rho^2, c, V, rho), kernels.common.eos_values
@@ -77,6 +77,7 @@ class Workspace:
     red_acc: wp.array
     red_visc: wp.array
     red_vel: wp.array
+    tank_max: wp.array  # float (tanks, 3): each tank's maxima of the time-step criteria (acceleration, viscous, speed)
     fail_info: wp.array  # int32 (tanks, 4): [count, code, particle id, -] of each tank's first failure
     fail_vals: wp.array  # float64 (tanks, 4): [x, z, value, t]
     block: wp.array  # int32 [steps taken in the current block]
@@ -92,14 +93,13 @@ class Workspace:
         return Workspace(
             alt=ParticleArrays.empty(n, dev),
             keys=wp.zeros(2 * n, wp.int32, device=dev), perm=wp.zeros(2 * n, wp.int32, device=dev),
-            cell_count=wp.zeros(total_cells + 1, wp.int32, device=dev),
-            cell_first=wp.zeros(total_cells + 1, wp.int32, device=dev),
+            cell_start=wp.zeros(total_cells, wp.int32, device=dev), cell_end=wp.zeros(total_cells, wp.int32, device=dev),
             grad_rho=wp.zeros(n, wp.vec2, device=dev), grad_lag=wp.zeros(n, wp.vec2, device=dev), eos=wp.zeros(n, wp.vec4, device=dev),
             drho_dt=wp.zeros(n, float, device=dev),
             accel=wp.zeros(n, wp.vec2, device=dev), grad_c=wp.zeros(n, wp.vec2, device=dev),
             div_r=wp.zeros(n, float, device=dev),
             red_acc=wp.zeros(slots, float, device=dev), red_visc=wp.zeros(slots, float, device=dev),
-            red_vel=wp.zeros(slots, float, device=dev),
+            red_vel=wp.zeros(slots, float, device=dev), tank_max=wp.zeros((model.n_tanks, 3), float, device=dev),
             fail_info=wp.zeros((model.n_tanks, 4), wp.int32, device=dev),
             fail_vals=wp.zeros((model.n_tanks, 4), wp.float64, device=dev),
             block=wp.zeros(1, wp.int32, device=dev), running=wp.zeros(1, wp.int32, device=dev),
@@ -114,16 +114,15 @@ def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: W
     last gradient grad_rho into grad_lag, and the previous-step velocity and density where
     ``with_previous``), cell lists of dst."""
     n, dev = model.n, model.device
-    ws.cell_count.zero_()
     wp.launch(kn.compute_cell_keys, n, inputs=[src.pos, model.world, src.pid, model.grid_origin, model.params,
                                                 ws.keys, ws.perm, ws.fail_info, ws.fail_vals, state.clock,
-                                                ws.cell_count], device=dev)
+                                                ws.cell_start, ws.cell_end, n], device=dev)
     wp.utils.radix_sort_pairs(ws.keys, ws.perm, n, end_bit=ws.key_bits)
     wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), src.pos, src.vel, src.rho,
                                            src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos, dst.vel, dst.rho,
                                            dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos,
                                            ws.grad_rho, ws.grad_lag], device=dev)
-    wp.utils.array_scan(ws.cell_count, ws.cell_first, inclusive=False)
+    wp.launch(kn.find_cell_ranges, n, inputs=[ws.keys, n, ws.cell_start, ws.cell_end], device=dev)
 
 
 # ---------------------------------------------------------------- 2. density-diffusion gradient
@@ -136,7 +135,7 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
     p = model.params
     if p.ddt_kind != DDT_RENORMALIZED:
         return
-    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_first, a.pos, ws.eos, a.kind,
+    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, ws.eos, a.kind,
                                                           p, ws.grad_rho],
               device=model.device, block_dim=model.config.run.cuda_block_dim)
 
@@ -148,7 +147,7 @@ def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: boo
     in_force_pass (reading the previous step's, writing this step's)."""
     with_gradient = first_pass and gradient_in_force_pass(model)
     grad_in = ws.grad_lag if with_gradient else ws.grad_rho
-    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_first, a.pos, a.vel, ws.eos, a.kind,
+    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind,
                                                grad_in, model.params, int(with_shift_terms),
                                                int(reduce_dt), int(with_gradient), ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
                                                ws.red_visc, ws.red_vel],
@@ -156,14 +155,14 @@ def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: boo
 
 
 # ---------------------------------------------------------------- 4. time step
-TIME_STEP_THREADS = 64  # threads per tank reducing its REDUCE_SLOTS slots (a single thread took 1/6 of a small tank's step)
-
-
 def time_step(model: Model, state: State, ws: Workspace, a: ParticleArrays):
-    """Each tank's dt from its own criteria (0 for a tank at its end time or failed)."""
-    wp.launch_tiled(ki.compute_time_step, dim=[model.n_tanks], inputs=[model.params, ws.red_acc, ws.red_visc, ws.red_vel,
-                                                                    state.clock, ws.fail_info, ws.fail_vals, a.pid],
-                    block_dim=TIME_STEP_THREADS, device=model.device)
+    """Each tank's dt from its own criteria (0 for a tank at its end time or failed): the slots' maxima
+    by one thread per slot (a single thread per tank looping over its slots took a sixth of a small
+    tank's step), then the criteria per tank."""
+    wp.launch(ki.reduce_time_step_slots, model.n_tanks * REDUCE_SLOTS,
+              inputs=[ws.red_acc, ws.red_visc, ws.red_vel, ws.tank_max], device=model.device)
+    wp.launch(ki.compute_time_step, model.n_tanks, inputs=[model.params, ws.tank_max, state.clock, ws.fail_info,
+                                                            ws.fail_vals, a.pid], device=model.device)
 
 
 # ---------------------------------------------------------------- 5. bodies

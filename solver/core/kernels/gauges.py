@@ -12,8 +12,8 @@ from .common import SphParams, rel_pos, wendland_w
 
 @wp.kernel
 def gauge_colour(gauge_x: wp.array(dtype=wp.float64), z_samples: wp.array(dtype=wp.float64), n_gauges: int,
-                 grid_origin: wp.array(dtype=wp.vec2d), cell_first: wp.array(dtype=wp.int32),
-                 pos: wp.array(dtype=wp.vec2d), rho: wp.array(dtype=float),
+                 grid_origin: wp.array(dtype=wp.vec2d), cell_start: wp.array(dtype=wp.int32),
+                 cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d), rho: wp.array(dtype=float),
                  mass: wp.array(dtype=float), kind: wp.array(dtype=wp.int32), p: SphParams,
                  colour: wp.array(dtype=float, ndim=2)):
     """colour[tank * n_gauges + g, iz] at (gauge_x[g], z_samples[iz]) of each tank."""
@@ -35,7 +35,7 @@ def gauge_colour(gauge_x: wp.array(dtype=wp.float64), z_samples: wp.array(dtype=
             if xx < 0 or xx >= p.ncx:
                 continue
             cell = base + zz * p.ncx + xx
-            for j in range(cell_first[cell], cell_first[cell + 1]):
+            for j in range(cell_start[cell], cell_end[cell]):
                 if kind[j] != KIND_FLUID:
                     continue
                 r = rel_pos(xp, pos[j])

@@ -16,38 +16,33 @@ from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, REDUCE_SL
 
 
 @wp.kernel
-def compute_time_step(p: SphParams, red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float),
-                      red_vel: wp.array(dtype=float), clock: wp.array(dtype=wp.float64, ndim=2),
+def reduce_time_step_slots(red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float),
+                           red_vel: wp.array(dtype=float), tank_max: wp.array(dtype=float, ndim=2)):
+    """One thread per slot: the maxima of each tank's REDUCE_SLOTS slots into tank_max[tank] (zeroed by
+    compute_time_step), clearing the slots for the next force pass. Max is exact: the order does not matter."""
+    s = wp.tid()
+    w = s / REDUCE_SLOTS
+    wp.atomic_max(tank_max, w, 0, red_acc[s])
+    wp.atomic_max(tank_max, w, 1, red_visc[s])
+    wp.atomic_max(tank_max, w, 2, red_vel[s])
+    red_acc[s] = 0.0
+    red_visc[s] = 0.0
+    red_vel[s] = 0.0
+
+
+@wp.kernel
+def compute_time_step(p: SphParams, tank_max: wp.array(dtype=float, ndim=2), clock: wp.array(dtype=wp.float64, ndim=2),
                       fail_info: wp.array(dtype=wp.int32, ndim=2),
                       fail_vals: wp.array(dtype=wp.float64, ndim=2), pid: wp.array(dtype=wp.int32)):
-    """Per tank, DualSPHysics criteria: dt = CFL min(sqrt(h/|a|max), h / (max(c0, 10 |v|max) + h max|v.r/(r^2+eta^2)|)).
-
-    Launched tiled, one thread block per tank (step.time_step): the block's threads take the
-    tank's REDUCE_SLOTS slots in turn (clearing them for the next force pass), a tile reduction
-    gives the maxima, and lane 0 sets the clock.
-    """
-    w, lane = wp.tid()
-    acc_max = float(0.0)
-    visc_max = float(0.0)
-    vel_max = float(0.0)
-    k = lane
-    while k < REDUCE_SLOTS:
-        s = w * REDUCE_SLOTS + k
-        acc_max = wp.max(acc_max, red_acc[s])
-        visc_max = wp.max(visc_max, red_visc[s])
-        vel_max = wp.max(vel_max, red_vel[s])
-        red_acc[s] = 0.0
-        red_visc[s] = 0.0
-        red_vel[s] = 0.0
-        k += wp.block_dim()
-    acc_tile = wp.tile_max(wp.tile(acc_max))
-    visc_tile = wp.tile_max(wp.tile(visc_max))
-    vel_tile = wp.tile_max(wp.tile(vel_max))
-    if lane != 0:
-        return
-    acc_max = acc_tile[0]
-    visc_max = visc_tile[0]
-    vel_max = vel_tile[0]
+    """Per tank, DualSPHysics criteria: dt = CFL min(sqrt(h/|a|max), h / (max(c0, 10 |v|max) + h max|v.r/(r^2+eta^2)|)),
+    from the maxima reduce_time_step_slots left in tank_max (zeroed here for the next step)."""
+    w = wp.tid()
+    acc_max = tank_max[w, 0]
+    visc_max = tank_max[w, 1]
+    vel_max = tank_max[w, 2]
+    tank_max[w, 0] = 0.0
+    tank_max[w, 1] = 0.0
+    tank_max[w, 2] = 0.0
     dt_f = float(1.0e30)
     if acc_max > 0.0:
         dt_f = wp.sqrt(p.h / acc_max)

@@ -104,8 +104,8 @@ def renormalized_gradient(m: wp.mat22, g: wp.vec2) -> wp.vec2:
 
 
 @wp.kernel
-def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int32),
-                          pos: wp.array(dtype=wp.vec2d),
+def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+                          cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                           eos: wp.array(dtype=wp.vec4), kind: wp.array(dtype=wp.int32), p: SphParams,
                           grad_rho: wp.array(dtype=wp.vec2)):
     """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only."""
@@ -119,7 +119,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(d
     g = wp.vec2(0.0, 0.0)
     c = cell_of_key(keys[i], p)
     for dz in range(-p.cell_reach, p.cell_reach + 1):
-        rr = neighbour_row(c, dz, p, cell_first)
+        rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
             if j == i or kind[j] != KIND_FLUID:
                 continue
@@ -139,7 +139,8 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(d
 
 
 @wp.kernel
-def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+               cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
                kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams, with_shift_terms: int,
                reduce_dt: int, with_gradient: int, grad_rho_out: wp.array(dtype=wp.vec2),
@@ -177,7 +178,7 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_first: wp.array(dtype=wp.int
 
     c = cell_of_key(keys[i], p)
     for dz in range(-p.cell_reach, p.cell_reach + 1):
-        rr = neighbour_row(c, dz, p, cell_first)
+        rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
             if j == i:
                 continue

@@ -4,11 +4,6 @@ Cell size is 2h / R (the kernel support over R = run.cells_per_support), so the 
 particle lie in the (2R + 1)^2 cells around its own; with particles sorted by cell key (tank, row,
 column), each of the 2R + 1 rows is one contiguous index range. Each tank has its own grid (same shape, own origin), keyed after the
 previous tank's cells, so tanks never see each other.
-
-The cell lists are one array, ``cell_first[k]`` = the first sorted slot whose key is at least k (an
-exclusive scan of the cells' particle counts; its last entry is n): cell k holds the slots
-[cell_first[k], cell_first[k + 1]), empty cells included, so a row's range is two loads whatever
-its width.
 """
 
 import warp as wp
@@ -21,9 +16,17 @@ def compute_cell_keys(pos: wp.array(dtype=wp.vec2d), world: wp.array(dtype=wp.in
                       pid: wp.array(dtype=wp.int32), grid_origin: wp.array(dtype=wp.vec2d),
                       p: SphParams, keys: wp.array(dtype=wp.int32), perm: wp.array(dtype=wp.int32),
                       fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
-                      clock: wp.array(dtype=wp.float64, ndim=2), cell_count: wp.array(dtype=wp.int32)):
-    """Each slot's cell key (and perm = identity for the sort), counted into cell_count (zeroed before)."""
+                      clock: wp.array(dtype=wp.float64, ndim=2), cell_start: wp.array(dtype=wp.int32),
+                      cell_end: wp.array(dtype=wp.int32), n: int):
+    """Each slot's cell key (and perm = identity for the sort); also clears the cell ranges, slot i
+    the cells i, i + n, ... (find_cell_ranges fills the occupied ones after the sort), which saves
+    two memset launches per sort."""
     i = wp.tid()
+    c = i
+    while c < cell_end.shape[0]:
+        cell_start[c] = 0
+        cell_end[c] = 0
+        c += n
     w = world[pid[i]]
     o = grid_origin[w]
     x = pos[i]
@@ -38,23 +41,53 @@ def compute_cell_keys(pos: wp.array(dtype=wp.vec2d), world: wp.array(dtype=wp.in
         cz = int(fz)
     else:
         report_failure(FAIL_DOMAIN, i, 0.0, x, w, fail_info, fail_vals, pid, clock)
-    key = w * p.ncells + cz * p.ncx + cx
-    keys[i] = key
+    keys[i] = w * p.ncells + cz * p.ncx + cx
     perm[i] = i
-    wp.atomic_add(cell_count, key, 1)
+
+
+@wp.kernel
+def find_cell_ranges(keys: wp.array(dtype=wp.int32), n: int, cell_start: wp.array(dtype=wp.int32),
+                     cell_end: wp.array(dtype=wp.int32)):
+    """cell_start/cell_end (cleared by compute_cell_keys) get [first, last + 1) of each occupied cell."""
+    i = wp.tid()
+    k = keys[i]
+    if i == 0:
+        cell_start[k] = i
+    elif keys[i - 1] != k:
+        cell_start[k] = i
+    if i == n - 1:
+        cell_end[k] = i + 1
+    elif keys[i + 1] != k:
+        cell_end[k] = i + 1
 
 
 @wp.func
-def neighbour_row(c: wp.vec3i, dz: int, p: SphParams, cell_first: wp.array(dtype=wp.int32)) -> wp.vec2i:
-    """Slot range [start, end) of the 2R + 1 cells of row c[1] + dz around cell c = (tank, row, column)
-    (contiguous in key order); empty where that row is outside the tank's grid."""
+def row_range(key_row: int, cx: int, p: SphParams, cell_start: wp.array(dtype=wp.int32),
+              cell_end: wp.array(dtype=wp.int32)) -> wp.vec2i:
+    """Index range [start, end) of the cells cx-R .. cx+R of one row (key_row = key of column 0)."""
+    lo = wp.max(cx - p.cell_reach, 0)
+    hi = wp.min(cx + p.cell_reach, p.ncx - 1)
+    s = int(2147483647)
+    e = int(0)
+    for c in range(lo, hi + 1):
+        ce = cell_end[key_row + c]
+        if ce > 0:
+            s = wp.min(s, cell_start[key_row + c])
+            e = wp.max(e, ce)
+    if e == 0:
+        s = 0
+    return wp.vec2i(s, e)
+
+
+@wp.func
+def neighbour_row(c: wp.vec3i, dz: int, p: SphParams, cell_start: wp.array(dtype=wp.int32),
+                  cell_end: wp.array(dtype=wp.int32)) -> wp.vec2i:
+    """Slot range [start, end) of the 2R + 1 cells of row c[1] + dz around cell c = (tank, row, column);
+    empty where that row is outside the tank's grid."""
     cz = c[1] + dz
     if cz < 0 or cz >= p.ncz:
         return wp.vec2i(0, 0)
-    key_row = c[0] * p.ncells + cz * p.ncx
-    lo = wp.max(c[2] - p.cell_reach, 0)
-    hi = wp.min(c[2] + p.cell_reach, p.ncx - 1)
-    return wp.vec2i(cell_first[key_row + lo], cell_first[key_row + hi + 1])
+    return row_range(c[0] * p.ncells + cz * p.ncx, c[2], p, cell_start, cell_end)
 
 
 @wp.func

@@ -24,13 +24,13 @@ def shift_ids(ids: wp.array(dtype=wp.int32), offset: int, delta: int):
 
 
 @wp.kernel
-def shift_cell_ranges(cell_first: wp.array(dtype=wp.int32), offset: int, delta: int):
-    """Moves the cell lists of one tank's block of cells by delta slots (cell_first[offset + c] += delta).
-
-    The entry after the block (the next tank's first cell, or the batch's end n) is not the tank's and
-    needs no shift: it is always the slot where the next tank's block begins."""
+def shift_cell_ranges(cell_start: wp.array(dtype=wp.int32), cell_end: wp.array(dtype=wp.int32), offset: int,
+                      delta: int):
+    """Moves the occupied cell ranges of one tank's block by delta slots (cell_end = 0 marks an empty cell)."""
     c = wp.tid() + offset
-    cell_first[c] = cell_first[c] + delta
+    if cell_end[c] > 0:
+        cell_start[c] = cell_start[c] + delta
+        cell_end[c] = cell_end[c] + delta
 
 
 @wp.kernel

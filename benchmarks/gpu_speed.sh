@@ -2,6 +2,7 @@
 # One device call: throughput of this tree against an older one on the same card, and the WC4 flap
 # case (sealed, H/dp 15) with both, so a speed change is checked against its answer.
 # Usage on the GPU machine: bash benchmarks/gpu_speed.sh OUTDIR OLD_TREE.tar [KEY=VALUE ...]
+#   e.g. FLAP_VARIANTS=1 bash benchmarks/gpu_speed.sh OUT OLD.tar sph.density_gradient=in_force_pass
 #   (a tree: `git archive COMMIT solver configs pyproject.toml`). Each KEY=VALUE names a variant of
 #   this tree (`--set KEY=VALUE`) that is benchmarked (and run on the flap case with FLAP_VARIANTS=1).
 #   bench: 10k (one small tank: steps/s), 250k, 1M, 4M particles, 300 timed steps; this tree also with

@@ -63,11 +63,12 @@ class SphConfig:
         "delta-SPH term: renormalized = paper eqs. (9)-(11) (Antuono 2010 / Marrone 2011); "
         "fourtakas = Fourtakas 2019 (hydrostatic part removed, no gradient pass); molteni = Molteni-Colagrossi 2009; none")
     delta: float = spec(0.1, "-", "density diffusion coefficient", ge=0, le=1)
-    density_gradient: Literal["in_force_pass", "separate_pass"] = spec(
-        "in_force_pass", "-",
-        "renormalized delta-SPH only, where its density gradient is summed: in_force_pass = by the step's first "
-        "force pass, at t^n, for the second (that first pass uses the previous step's gradient), one neighbour "
-        "pass fewer a step; separate_pass = by a pass of its own before the first force pass (both at t^n)")
+    density_gradient: Literal["separate_pass", "in_force_pass"] = spec(
+        "separate_pass", "-",
+        "renormalized delta-SPH only, where its density gradient is summed: separate_pass = by a pass of its own "
+        "before the first force pass (both stages at t^n); in_force_pass = by the step's first force pass, at t^n, "
+        "for the second (that first pass uses the previous step's gradient): one neighbour pass fewer a step, "
+        "1.25-1.4x on the CPU, its accuracy not yet checked on the converged flap case (benchmarks/RESULTS.md)")
     cfl: float = spec(0.2, "-", "CFL number of the DualSPHysics time-step criteria", gt=0)
     integrator: Literal["symplectic", "verlet"] = spec("symplectic", "-", "time integration scheme")
     verlet_euler_every: int = spec(40, "steps", "Verlet: an Euler step every this many steps", ge=1)

@@ -15,8 +15,9 @@ TINY = "configs/tiny/single_flap.yaml"
 DAMPINGS = [0.2, 0.5, 1.0, 3.0]  # N m s/rad per m, one per tank: the tanks take different time steps
 
 
-def make(tanks: int, block_steps: int = 8) -> Simulator:
-    return Simulator(build_scene(load_config(TINY, [f"run.tanks={tanks}", f"run.block_steps={block_steps}"])), device="cpu")
+def make(tanks: int, block_steps: int = 8, extra: tuple = ()) -> Simulator:
+    return Simulator(build_scene(load_config(TINY, [f"run.tanks={tanks}", f"run.block_steps={block_steps}", *extra])),
+                     device="cpu")
 
 
 def tank_state(sim: Simulator, tank: int) -> dict:
@@ -154,3 +155,38 @@ def test_restore_refuses_a_snapshot_of_another_scene():
         sim.restore_tank(0, other.save_tank(0))
     with pytest.raises(ValueError, match=r"tank must be an integer in \[0, 1\)"):
         sim.save_tank(1)
+
+
+IN_FORCE_PASS = ("sph.density_gradient=in_force_pass",)
+
+
+def test_with_the_gradient_in_the_force_pass_a_tank_is_its_state_and_snapshot():
+    """sph.density_gradient = in_force_pass makes the last step's density gradient part of a tank's state:
+    a tank in a batch still equals that tank alone, and a tank restored from its snapshot (through the
+    host) continues exactly as the original, which it would not if the snapshot lost the gradient."""
+    batch = make(2, extra=IN_FORCE_PASS)
+    batch.set_pto_damping(np.array([[0.5], [3.0]]))
+    batch.advance_to(0.1)
+    alone = make(1, block_steps=3, extra=IN_FORCE_PASS)
+    alone.set_pto_damping(3.0)
+    alone.advance_to(0.1)
+    assert_same(tank_state(batch, 1), tank_state(alone, 0))
+
+    snap = alone.tank_snapshot_from_numpy(alone.save_tank(0).to_numpy())
+    alone.advance_to(0.15)
+    other = make(1, extra=IN_FORCE_PASS)
+    other.restore_tank(0, snap)
+    other.advance_to(0.15)
+    assert_same(tank_state(other, 0), tank_state(alone, 0))
+
+
+def test_the_gradient_in_the_force_pass_changes_the_flap_little():
+    """The predictor's diffusion term on the previous step's gradient: over 0.3 s of the tiny scene the
+    flap's absorbed energy moves by less than 1 % (measured +0.02 % in P over 1 s, benchmarks/RESULTS.md)."""
+    runs = []
+    for extra in ((), IN_FORCE_PASS):
+        sim = make(1, extra=extra)
+        sim.set_pto_damping(1.0)
+        sim.advance_to(0.3)
+        runs.append(sim.flap_state()["energy_j"][0, 0])
+    assert runs[0] > 0 and abs(runs[1] / runs[0] - 1) < 0.01, runs

@@ -35,12 +35,13 @@ density by far less than 1 % over dt / 2.
 DualSPHysics' symplectic step re-sorts and recomputes before its corrector.
 
 The renormalised density-diffusion term needs each neighbour's density gradient <grad rho>^L, a
-neighbour sum of its own. By default (sph.density_gradient = in_force_pass) the step's first force
-pass sums it at t^n while it reads the gradients the previous step's first pass left (carried
-through the sort): the corrector then uses the gradient of t^n exactly as with a separate pass, and
-only the predictor's diffusion lags, by one step (a correction of a correction, over dt); the step
-saves a whole neighbour pass. The gradient is part of a tank's state: snapshots carry it, and a
-state without one (a fresh scene, an old checkpoint) gets it from the separate pass.
+neighbour sum of its own, by default a pass of its own before the first force pass
+(sph.density_gradient = separate_pass). With in_force_pass the step's first force pass sums it at
+t^n while it reads the gradients the previous step's first pass left (carried through the sort):
+the corrector then uses the gradient of t^n exactly as with a separate pass, and only the
+predictor's diffusion lags, by one step; the step saves a whole neighbour pass. The gradient is part
+of a tank's state: snapshots carry it, and a state without one (a fresh scene, an old checkpoint)
+gets it from the separate pass.
 """
 
 from __future__ import annotations

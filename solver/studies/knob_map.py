@@ -47,7 +47,7 @@ COMMON = [
     ("alpha-0", ["sph.alpha_visc=0"]), ("alpha-0.01", ["sph.alpha_visc=0.01"]), ("alpha-0.03", ["sph.alpha_visc=0.03"]),
     ("coef_h-1.0", ["sph.coef_h=1.0"]), ("coef_h-1.6", ["sph.coef_h=1.6"]),
     ("cells-1", ["run.cells_per_support=1"]), ("cells-3", ["run.cells_per_support=3"]),
-    ("visco-bound-0", ["sph.visco_bound_factor=0"]), ("gradient-separate", ["sph.density_gradient=separate_pass"]),
+    ("visco-bound-0", ["sph.visco_bound_factor=0"]), ("gradient-in-force-pass", ["sph.density_gradient=in_force_pass"]),
 ]
 FLAP_ONLY = [
     ("hdp-10", ["waves.height_over_dp=10"]), ("hdp-20", ["waves.height_over_dp=20"]),

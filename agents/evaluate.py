@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .ray_tasks import add_backend_arguments, check_backend_arguments
+
 POLICIES = ("constant", "classical")  # or a run folder of owsc train
 
 
@@ -55,10 +57,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--device", choices=("cpu", "cuda"), default=None, help="default: CUDA when present")
     p.add_argument("--out", default=None, help="new or empty folder (default runs/evaluate/<config>/<timestamp>)")
     p.add_argument("--seed", type=int, default=0, help="episode k is reset with seed + k (default 0)")
-    p.add_argument("--backend", choices=("local", "ray"), default="local",
-                   help="local: the episodes one after another here; ray: one Ray task per episode, each on one GPU "
-                        "(--device cuda) or one CPU (agents.ray_tasks)")
-    p.add_argument("--address", default=None, help="ray: the cluster to join (default: start a local one)")
+    add_backend_arguments(p, "local: the episodes one after another here; ray: one Ray task per episode, each on one "
+                             "GPU (--device cuda) or one CPU (agents.ray_tasks)")
     return p
 
 
@@ -81,13 +81,7 @@ def _check(args, parser) -> None:
     for name in ("episodes", "warm_phases"):
         if getattr(args, name) < 1:
             parser.error(f"argument --{name.replace('_', '-')}: must be >= 1, got {getattr(args, name)}")
-    if args.address is not None and args.backend != "ray":
-        parser.error("argument --address: only with --backend ray")
-    if args.backend == "ray":
-        try:
-            import ray  # noqa: F401
-        except ImportError:
-            parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
+    check_backend_arguments(args, parser)
 
 
 def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) -> tuple[np.ndarray, list[float]]:

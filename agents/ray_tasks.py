@@ -7,7 +7,9 @@ worker dies (the process killed, the node lost, out of memory) is submitted agai
 turns it into a result that records why. An exception in the task's own code is not retried: it is
 raised. Ray's own task retries are off so that every retry is the driver's and is reported.
 
-Ray is an optional extra (``pip install -e ".[ray]"``); nothing imports this module without it.
+Ray is an optional extra (``pip install -e ".[ray]"``): this module imports it only inside
+``map_tasks``, so the commands' ``--backend`` / ``--address`` arguments (``add_backend_arguments``,
+``check_backend_arguments``) cost nothing without it.
 """
 
 from __future__ import annotations
@@ -18,6 +20,23 @@ import sys
 MAX_RETRIES = 2
 # Test hook: a path; the first task that finds no file there creates it and kills its own worker.
 CRASH_ONCE_ENV = "OWSC_SWEEP_TEST_CRASH_ONCE"
+
+
+def add_backend_arguments(parser, ray_help: str) -> None:
+    """--backend local|ray (``ray_help``: what one task is) and --address, the same in every command."""
+    parser.add_argument("--backend", choices=("local", "ray"), default="local", help=ray_help)
+    parser.add_argument("--address", default=None,
+                        help="ray: the cluster to join (default: start a local one; 'auto': RAY_ADDRESS)")
+
+
+def check_backend_arguments(args, parser) -> None:
+    """Bad --address / --backend input ends in parser.error, naming the argument, before any work."""
+    import importlib.util
+
+    if args.address is not None and args.backend != "ray":
+        parser.error("argument --address: only with --backend ray")
+    if args.backend == "ray" and importlib.util.find_spec("ray") is None:
+        parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
 
 
 def _crash_once_for_tests():

@@ -74,6 +74,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .ray_tasks import add_backend_arguments, check_backend_arguments
+
 TABLE, CSV, META = "results.parquet", "results.csv", "sweep.json"
 
 
@@ -286,9 +288,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--calibrate", action="store_true",
                    help="scale each layout's paddle so the empty tank's wave at the structure is within 2 %% of the target "
                         "(solver.running.calibration; cached per wave, dp and tank)")
-    p.add_argument("--backend", choices=("local", "ray"), default="local",
-                   help="local: the batches one after another here (default); ray: each batch a Ray task (pip install -e '.[ray]')")
-    p.add_argument("--address", default=None, help="ray: the cluster to join (default: a local one; 'auto': RAY_ADDRESS)")
+    add_backend_arguments(p, "local: the batches one after another here (default); ray: each batch a Ray task on one GPU "
+                             "(--device cuda) or one CPU (pip install -e '.[ray]')")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
@@ -347,13 +348,7 @@ def main(argv: list[str] | None = None) -> int:
                     empty_tank_config(g[0].cfg)  # a wave that cannot be calibrated: refused before any run
             except ValueError as e:  # solver.ConfigError too: a layout that cannot be built
                 parser.error(f"case {g[0].name}: {e}")
-    if args.address is not None and args.backend != "ray":
-        parser.error("argument --address: only with --backend ray")
-    if args.backend == "ray":
-        import importlib.util
-
-        if importlib.util.find_spec("ray") is None:
-            parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
+    check_backend_arguments(args, parser)
     out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
     command = "owsc sweep " + shlex.join(argv)
     _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s, args.calibrate),

@@ -12,7 +12,7 @@ Ray is an optional extra (``pip install -e ".[ray]"``); the local backend never 
 
 from __future__ import annotations
 
-from .ray_tasks import CRASH_ONCE_ENV, MAX_RETRIES, map_tasks  # noqa: F401  (the test hook, the retry count)
+from .ray_tasks import map_tasks
 
 
 def run_on_ray(work, settings: dict, address: str | None = None, log=None):

@@ -19,12 +19,15 @@ Exit 0 when every run finished, 1 otherwise, 2 on bad input (naming the argument
 from __future__ import annotations
 
 import argparse
+import copy
 import itertools
 import json
 import sys
 from pathlib import Path
 
 import yaml
+
+from .ray_tasks import add_backend_arguments, check_backend_arguments
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -42,8 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--torch-device", default="cpu")
     p.add_argument("--cache-dir", default=None)
     p.add_argument("--out", required=True, help="folder of the runs and their table (reused to resume)")
-    p.add_argument("--backend", choices=("local", "ray"), default="local")
-    p.add_argument("--address", default=None, help="ray: the cluster to join (default: start a local one)")
+    add_backend_arguments(p, "local: the runs one after another here; ray: one Ray task per run, each on one GPU "
+                             "(--device cuda) or one CPU (agents.ray_tasks)")
     return p
 
 
@@ -101,13 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     from . import agent_config
 
-    if args.address is not None and args.backend != "ray":
-        parser.error("argument --address: only with --backend ray")
-    if args.backend == "ray":
-        try:
-            import ray  # noqa: F401
-        except ImportError:
-            parser.error("argument --backend: ray is not installed (pip install -e '.[ray]')")
+    check_backend_arguments(args, parser)
     if len(set(args.seeds)) != len(args.seeds):
         parser.error(f"argument --seeds: repeated seed in {args.seeds}")
     try:
@@ -125,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     jobs = []  # (name, seed, values, train argv)
     for combo in itertools.product(*[[(k, v) for v in vals] for k, vals in params]):
         values = dict(combo)
-        doc = json.loads(json.dumps(base))  # a deep copy of plain YAML data
+        doc = copy.deepcopy(base)
         doc[agent_config.ENV_ID][args.algo].update(values)
         variant = _variant_name(values)
         cfg_path = out / "agent_configs" / f"{variant}.yaml"
@@ -167,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
             codes[name] = _train_task(*task)
             write_table()
     write_table()
-    bad = [n for n, c in codes.items() if c not in (0,)]
+    bad = [n for n, c in codes.items() if c != 0]
     print(f"wrote {out / 'runs.csv'}" + (f"; not finished: {', '.join(bad)}" if bad else ""))
     return 1 if bad else 0
 

@@ -116,7 +116,7 @@ class Simulator:
         snapshot's), else computed afresh for the sorted state (solver.core.step: the step's first
         force pass reads the last step's)."""
         a, b, ws = self.state.particles, self.ws.alt, self.ws
-        sort_particles(self.model, a, b, ws, self.state, with_previous=True)
+        sort_particles(self.model, a, b, ws, self.state, with_previous=True, carry_gradient=with_gradient)
         a.assign_from(b)
         if with_gradient:
             wp.copy(ws.grad_rho, ws.grad_lag)

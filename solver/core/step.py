@@ -61,7 +61,8 @@ from .model import Control, Model, ParticleArrays, State
 
 @dataclass
 class Workspace:
-    """Scratch arrays of a step (nothing here outlives a step except the failure record)."""
+    """Scratch arrays of a step (nothing here outlives a step except the failure record and grad_rho,
+    the density gradient that sph.density_gradient = in_force_pass reads at the next step)."""
 
     alt: ParticleArrays  # second particle buffer, target of the predictor's sort
     keys: wp.array  # int32, 2n (radix sort needs twice the count)
@@ -95,7 +96,8 @@ class Workspace:
             alt=ParticleArrays.empty(n, dev),
             keys=wp.zeros(2 * n, wp.int32, device=dev), perm=wp.zeros(2 * n, wp.int32, device=dev),
             cell_start=wp.zeros(total_cells, wp.int32, device=dev), cell_end=wp.zeros(total_cells, wp.int32, device=dev),
-            grad_rho=wp.zeros(n, wp.vec2, device=dev), grad_lag=wp.zeros(n, wp.vec2, device=dev), eos=wp.zeros(n, wp.vec4, device=dev),
+            grad_rho=wp.zeros(n, wp.vec2, device=dev), grad_lag=wp.zeros(n, wp.vec2, device=dev),
+            eos=wp.zeros(n, wp.vec4, device=dev),
             drho_dt=wp.zeros(n, float, device=dev),
             accel=wp.zeros(n, wp.vec2, device=dev), grad_c=wp.zeros(n, wp.vec2, device=dev),
             div_r=wp.zeros(n, float, device=dev),
@@ -110,18 +112,18 @@ class Workspace:
 
 # ---------------------------------------------------------------- 1. sort (and the EOS values)
 def sort_particles(model: Model, src: ParticleArrays, dst: ParticleArrays, ws: Workspace, state: State,
-                   with_previous: bool = False):
+                   with_previous: bool = False, carry_gradient: bool = False):
     """Cell keys of src, radix sort, gather src into dst in cell order (with each slot's EOS values, the
-    last gradient grad_rho into grad_lag, and the previous-step velocity and density where
-    ``with_previous``), cell lists of dst."""
+    last gradient grad_rho into grad_lag where ``carry_gradient``, and the previous-step velocity and
+    density where ``with_previous``), cell lists of dst."""
     n, dev = model.n, model.device
     wp.launch(kn.compute_cell_keys, n, inputs=[src.pos, model.world, src.pid, model.grid_origin, model.params,
                                                 ws.keys, ws.perm, ws.fail_info, ws.fail_vals, state.clock,
                                                 ws.cell_start, ws.cell_end, n], device=dev)
     wp.utils.radix_sort_pairs(ws.keys, ws.perm, n, end_bit=ws.key_bits)
-    wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), src.pos, src.vel, src.rho,
-                                           src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos, dst.vel, dst.rho,
-                                           dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos,
+    wp.launch(kn.gather_state, n, inputs=[ws.perm, model.params, int(with_previous), int(carry_gradient), src.pos,
+                                           src.vel, src.rho, src.vel0, src.rho0, src.pid, src.kind, src.mass, dst.pos,
+                                           dst.vel, dst.rho, dst.vel0, dst.rho0, dst.pid, dst.kind, dst.mass, ws.eos,
                                            ws.grad_rho, ws.grad_lag], device=dev)
     wp.launch(kn.find_cell_ranges, n, inputs=[ws.keys, n, ws.cell_start, ws.cell_end], device=dev)
 
@@ -234,8 +236,9 @@ def rates(model: Model, state: State, ws: Workspace, src: ParticleArrays, dst: P
           with_shift_terms: bool, with_previous: bool = False):
     """Phases 1-3 at the start of a step: sort src into dst, the density gradient and the forces on dst
     (with the time-step reductions)."""
-    sort_particles(model, src, dst, ws, state, with_previous=with_previous)
-    if not gradient_in_force_pass(model):
+    lagged = gradient_in_force_pass(model)
+    sort_particles(model, src, dst, ws, state, with_previous=with_previous, carry_gradient=lagged)
+    if not lagged:
         density_gradient(model, dst, ws)
     forces(model, dst, ws, with_shift_terms=with_shift_terms, reduce_dt=True, first_pass=True)
 

@@ -95,6 +95,18 @@ def shifting_divergence_term(r2: float, f: float, vol_j: float) -> float:
 
 
 @wp.func
+def renormalization_term(rij: wp.vec2, gw: wp.vec2, vol_j: float) -> wp.mat22:
+    """(r_j - r_i) (x) grad_i W V_j, summed into the renormalisation matrix L_i of eq. (11)."""
+    return wp.outer(-rij, gw) * vol_j
+
+
+@wp.func
+def density_gradient_term(rhoi: float, rhoj: float, gw: wp.vec2, vol_j: float) -> wp.vec2:
+    """(rho_j - rho_i) grad_i W V_j, summed into the unrenormalised density gradient of eq. (11)."""
+    return gw * ((rhoj - rhoi) * vol_j)
+
+
+@wp.func
 def renormalized_gradient(m: wp.mat22, g: wp.vec2) -> wp.vec2:
     """<grad rho>^L = L^-1 g from the sums m = sum (r_j - r_i) (x) grad_i W V_j and g = sum (rho_j - rho_i)
     grad_i W V_j; renormalised only where the neighbourhood is well conditioned (not at isolated particles)."""
@@ -132,9 +144,8 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
             rhoj = ej[EOS_RHO]
             vj = ej[EOS_VOLUME]
             gw = rij * f
-            # (r_j - r_i) (x) grad_i W V_j
-            m += wp.outer(-rij, gw) * vj
-            g += gw * ((rhoj - rhoi) * vj)
+            m += renormalization_term(rij, gw, vj)
+            g += density_gradient_term(rhoi, rhoj, gw, vj)
     grad_rho[i] = renormalized_gradient(m, g)
 
 
@@ -211,8 +222,8 @@ def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int
             if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
                 drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
                 if sum_gradient:  # the terms of density_gradient_pass, in the same order
-                    grad_m += wp.outer(-rij, gw) * vol_j
-                    grad_g += gw * ((rhoj - rhoi) * vol_j)
+                    grad_m += renormalization_term(rij, gw, vol_j)
+                    grad_g += density_gradient_term(rhoi, rhoj, gw, vol_j)
             if with_shift_terms != 0 and is_fluid:
                 gc += shifting_gradient_term(gw, vol_j)
                 divr -= shifting_divergence_term(r2, f, vol_j)

@@ -100,11 +100,12 @@ def cell_of_key(key: int, p: SphParams) -> wp.vec3i:
 
 
 # Gathers of each particle array into sorted order: dst[i] = src[perm[i]], with the per-slot EOS values
-# the neighbour passes read (so no separate EOS launch), the last step's density-diffusion gradient, and
-# the previous-step velocity and density only where the integrator keeps them (Verlet; the symplectic
+# the neighbour passes read (so no separate EOS launch), the last step's density-diffusion gradient only
+# where the next pass reads it (sph.density_gradient = in_force_pass, or a snapshot's), and the
+# previous-step velocity and density only where the integrator keeps them (Verlet; the symplectic
 # predictor writes its own start values).
 @wp.kernel
-def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: int,
+def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: int, carry_gradient: int,
                  pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                  vel0: wp.array(dtype=wp.vec2), rho0: wp.array(dtype=float),
                  pid: wp.array(dtype=wp.int32), kind: wp.array(dtype=wp.int32), mass: wp.array(dtype=float),
@@ -126,5 +127,6 @@ def gather_state(perm: wp.array(dtype=wp.int32), p: SphParams, with_previous: in
     o_kind[i] = kind[j]
     m = mass[j]
     o_mass[i] = m
-    o_grad_rho[i] = grad_rho[j]
+    if carry_gradient != 0:
+        o_grad_rho[i] = grad_rho[j]
     eos_values(i, r, m, p, eos)

@@ -58,6 +58,12 @@ class SphConfig:
     gravity_m_s2: float = spec(GRAVITY_M_S2, "m/s^2", "gravitational acceleration (acts along -z)", ge=0)
     alpha_visc: float = spec(0.01, "-", "Monaghan artificial viscosity coefficient", ge=0)
     visco_bound_factor: float = spec(1.0, "-", "multiplies the artificial viscosity between fluid and boundary particles (DualSPHysics' ViscoBoundFactor; 0 = no viscous friction from walls, bed and bodies)", ge=0)
+    boundary_density: Literal["continuity", "extrapolated"] = spec(
+        "continuity", "-",
+        "density (so pressure) of the boundary particles: continuity = DBC (Crespo et al. 2007, as DualSPHysics), "
+        "by the continuity equation from the fluid around them; extrapolated = the tank's fixed walls and bed at every "
+        "stage from the pressure of the fluid around them plus the hydrostatic difference (Adami et al. 2012), which "
+        "frees the contact line at a wall (benchmarks/RESULTS.md); the paddle and the flaps keep DBC")
     density_diffusion: Literal["renormalized", "fourtakas", "molteni", "none"] = spec(
         "renormalized", "-",
         "delta-SPH term: renormalized = paper eqs. (9)-(11) (Antuono 2010 / Marrone 2011); "

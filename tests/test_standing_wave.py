@@ -76,3 +76,17 @@ def test_verlet_fails_loudly_on_the_standing_wave(tmp_path):
         run_case(cfg, tmp_path / "verlet", device="cpu")
     s = json.loads((tmp_path / "verlet" / "summary.json").read_text())
     assert s["diverged"] and "density" in s["divergence"]["reason"] and 0.3 < s["divergence"]["time_s"] < 1.0
+
+
+def test_extrapolated_walls_free_the_contact_line(tmp_path):
+    """With DBC the wall particles' density, summed by continuity and held at rho0 or above, ratchets up
+    where the surface passes them, and the contact line at each wall barely moves (its column rises
+    and falls by less than half the wave: benchmarks/RESULTS.md, "The contact line"), which shortens
+    the period. Wall pressure extrapolated from the fluid (sph.boundary_density = extrapolated) frees
+    it: at d/dp 20 and a = 16 mm (1.3 dp) the period is 1.1 % short of linear theory against 4.5 % with
+    DBC, and the loss 5.1 % a period against 9.2 %."""
+    cfg = load_config(CONFIG, ["sph.boundary_density=extrapolated", "standing_wave.amplitude_m=0.016"])
+    s = run_case(cfg, tmp_path / "extrapolated", device="cpu")
+    assert s["crossings"] >= 5
+    assert abs(s["period_error"]) < 0.02
+    assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.07

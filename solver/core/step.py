@@ -8,7 +8,9 @@ Phases (function: kernel):
                        the last density-diffusion gradient), find_cell_ranges.
                        Also the first check: a particle outside its tank's grid.
 2. density-diffusion gradient  ``density_gradient``: interactions.density_gradient_pass (renormalised
-                       delta-SPH with sph.density_gradient = separate_pass only).
+                       delta-SPH with sph.density_gradient = separate_pass only); and, with
+                       sph.boundary_density = extrapolated, ``wall_pressure``: interactions.wall_pressure_pass
+                       (the boundary particles' pressure from the fluid around them, before every force pass).
 3. forces              ``forces``: interactions.force_pass, one fused neighbour loop summing the pair
                        terms (continuity, momentum with artificial viscosity, density diffusion, and
                        the shifting sums), each one ``@wp.func`` in kernels/interactions.py; the
@@ -143,6 +145,17 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
               device=model.device, block_dim=model.config.run.cuda_block_dim)
 
 
+# ---------------------------------------------------------------- 2b. boundary pressure
+def wall_pressure(model: Model, a: ParticleArrays, ws: Workspace):
+    """sph.boundary_density = extrapolated: the boundary particles' density and EOS records from the
+    fluid around them, before a force pass reads them; nothing for DBC's continuity."""
+    if model.config.sph.boundary_density != "extrapolated":
+        return
+    wp.launch(kf.wall_pressure_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.kind, a.mass,
+                                                       model.params, a.rho, ws.eos],
+              device=model.device, block_dim=model.config.run.cuda_block_dim)
+
+
 # ---------------------------------------------------------------- 3. forces (continuity, momentum, diffusion, shifting sums)
 def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: bool, reduce_dt: bool,
            first_pass: bool = False):
@@ -150,10 +163,10 @@ def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: boo
     in_force_pass (reading the previous step's, writing this step's)."""
     with_gradient = first_pass and gradient_in_force_pass(model)
     grad_in = ws.grad_lag if with_gradient else ws.grad_rho
-    wp.launch(kf.force_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind,
-                                               grad_in, model.params, int(with_shift_terms),
-                                               int(reduce_dt), int(with_gradient), ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r, ws.red_acc,
-                                               ws.red_visc, ws.red_vel],
+    kernel = kf.FORCE_PASSES[(with_shift_terms, reduce_dt, with_gradient)]
+    wp.launch(kernel, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind, grad_in,
+                                        model.params, ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r,
+                                        ws.red_acc, ws.red_visc, ws.red_vel],
               device=model.device, block_dim=model.config.run.cuda_block_dim)
 
 
@@ -240,6 +253,7 @@ def rates(model: Model, state: State, ws: Workspace, src: ParticleArrays, dst: P
     sort_particles(model, src, dst, ws, state, with_previous=with_previous, carry_gradient=lagged)
     if not lagged:
         density_gradient(model, dst, ws)
+    wall_pressure(model, dst, ws)
     forces(model, dst, ws, with_shift_terms=with_shift_terms, reduce_dt=True, first_pass=True)
 
 
@@ -252,6 +266,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
     predictor(model, state, ws, b)
     # Corrector: forces at t^n+1/2 (same cell lists and density gradient, with shifting sums), full
     # step from t^n, written back into a.
+    wall_pressure(model, b, ws)
     forces(model, b, ws, with_shift_terms=True, reduce_dt=False)
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_CORRECT)
     corrector(model, state, ws, b, a)

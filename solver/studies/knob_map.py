@@ -48,6 +48,7 @@ COMMON = [
     ("coef_h-1.0", ["sph.coef_h=1.0"]), ("coef_h-1.6", ["sph.coef_h=1.6"]),
     ("cells-1", ["run.cells_per_support=1"]), ("cells-3", ["run.cells_per_support=3"]),
     ("visco-bound-0", ["sph.visco_bound_factor=0"]), ("gradient-in-force-pass", ["sph.density_gradient=in_force_pass"]),
+    ("boundary-extrapolated", ["sph.boundary_density=extrapolated"]),
 ]
 FLAP_ONLY = [
     ("hdp-10", ["waves.height_over_dp=10"]), ("hdp-20", ["waves.height_over_dp=20"]),

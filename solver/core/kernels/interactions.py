@@ -8,9 +8,9 @@ results (no atomics on particle data). The force pass can also sum the renormali
 
 import warp as wp
 
-from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED
+from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED, KIND_WALL
 from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, EOS_PRESS, EOS_RHO, EOS_SOUND, EOS_VOLUME,
-                     REDUCE_SLOTS, SphParams, rel_pos, wendland_grad_factor)
+                     REDUCE_SLOTS, SphParams, eos_values, rel_pos, wendland_grad_factor, wendland_w)
 from .neighbours import cell_of_key, neighbour_row
 
 # The neighbour passes are arithmetic-bound; approximate division and sqrt are accurate enough
@@ -150,97 +150,158 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
 
 
 @wp.kernel
-def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
-               cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
-               vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
-               kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams, with_shift_terms: int,
-               reduce_dt: int, with_gradient: int, grad_rho_out: wp.array(dtype=wp.vec2),
-               drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
-               grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
-               red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float), red_vel: wp.array(dtype=float)):
-    """Continuity (eq. 9 with delta-SPH), momentum (eq. 2 with eq. 4 viscosity) and shifting sums.
-
-    Fluid particles see every neighbour; DBC boundary particles take only the continuity term from
-    fluid neighbours. Density diffusion acts between fluid pairs. Particles of hinged bodies also
-    take the momentum terms from fluid neighbours: m a is then the fluid's force on that particle.
-    The diffusion term reads the gradients ``grad_rho``; with ``with_gradient`` the pass also writes
-    each particle's renormalised gradient at these positions into ``grad_rho_out`` (a different array).
-    """
+def wall_pressure_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+                       cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d), kind: wp.array(dtype=wp.int32),
+                       mass: wp.array(dtype=float), p: SphParams, rho: wp.array(dtype=float),
+                       eos: wp.array(dtype=wp.vec4)):
+    """sph.boundary_density = extrapolated: a fixed wall particle's pressure from the fluid around it
+    (Adami, Hu & Adams 2012, eq. 27, for a wall at rest), p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf)
+    / sum_f W_wf with r_wf = x_w - x_f, held at p_w >= 0 so a wall never pulls on the fluid; a dry
+    boundary particle (no fluid within 2h) is at rest density. Its density follows by the inverse EOS
+    and its EOS record is rewritten; fluid records are only read, so boundary threads do not race."""
     i = wp.tid()
+    if kind[i] != KIND_WALL:  # moving and hinged bodies keep DBC: their acceleration would belong in p_w
+        return
     xi = pos[i]
-    vi = vel[i]
-    ei = eos[i]
-    rhoi = ei[EOS_RHO]
-    ki = kind[i]
-    is_fluid = ki == KIND_FLUID
-    takes_force = is_fluid or ki == KIND_HINGED
-    ci = ei[EOS_SOUND]
-    pri = ei[EOS_PRESS]
-    gri = grad_rho[i]
-
-    drho = float(0.0)
-    acc = wp.vec2(0.0, 0.0)
-    gc = wp.vec2(0.0, 0.0)
-    divr = float(0.0)
-    visc_max = float(0.0)
-    sum_gradient = with_gradient != 0 and is_fluid and p.ddt_kind == DDT_RENORMALIZED
-    grad_m = wp.mat22(0.0, 0.0, 0.0, 0.0)
-    grad_g = wp.vec2(0.0, 0.0)
-
+    sum_w = float(0.0)
+    sum_pw = float(0.0)
+    sum_rw = wp.vec2(0.0, 0.0)
     c = cell_of_key(keys[i], p)
     for dz in range(-p.cell_reach, p.cell_reach + 1):
         rr = neighbour_row(c, dz, p, cell_start, cell_end)
         for j in range(rr[0], rr[1]):
-            if j == i:
-                continue
-            kj = kind[j]
-            j_fluid = kj == KIND_FLUID
-            if not is_fluid and not j_fluid:
+            if kind[j] != KIND_FLUID:
                 continue
             rij = rel_pos(xi, pos[j])
             r2 = wp.dot(rij, rij)
-            f = wendland_grad_factor(r2, p)
-            if f == 0.0:
+            if r2 >= p.support2:
                 continue
-            gw = rij * f
-            vij = vi - vel[j]
+            w = wendland_w(r2, p)
             ej = eos[j]
             rhoj = ej[EOS_RHO]
-            vol_j = ej[EOS_VOLUME]
-            mj = vol_j * rhoj
-            drho += continuity_term(mj, vij, gw)
-            if not takes_force:
-                continue
-            vr = wp.dot(vij, rij)
-            dot_rr2 = vr / (r2 + p.eta2)
-            visc_max = wp.max(visc_max, wp.abs(dot_rr2))
-            alpha = p.alpha_visc_bound
-            if is_fluid and j_fluid:
-                alpha = p.alpha_visc
-            acc -= momentum_term(gw, mj, pri, ej[EOS_PRESS],
-                                 artificial_viscosity(vr, dot_rr2, ci, ej[EOS_SOUND], rhoi, rhoj, alpha, p))
-            if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
-                drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
-                if sum_gradient:  # the terms of density_gradient_pass, in the same order
-                    grad_m += renormalization_term(rij, gw, vol_j)
-                    grad_g += density_gradient_term(rhoi, rhoj, gw, vol_j)
-            if with_shift_terms != 0 and is_fluid:
-                gc += shifting_gradient_term(gw, vol_j)
-                divr -= shifting_divergence_term(r2, f, vol_j)
-    drho_dt[i] = drho
-    if is_fluid:
-        acc += p.gravity
-    if is_fluid and reduce_dt != 0:
-        slot = c[0] * REDUCE_SLOTS + i % REDUCE_SLOTS  # each tank's own slots: its own time step
-        wp.atomic_max(red_acc, slot, wp.length(acc))
-        wp.atomic_max(red_visc, slot, visc_max)
-        wp.atomic_max(red_vel, slot, wp.length(vi))
-    accel[i] = acc
-    if with_shift_terms != 0:
-        grad_c[i] = gc
-        div_r[i] = divr
-    if with_gradient != 0:
-        if sum_gradient:
-            grad_rho_out[i] = renormalized_gradient(grad_m, grad_g)
-        else:
-            grad_rho_out[i] = wp.vec2(0.0, 0.0)
+            sum_w += w
+            sum_pw += ej[EOS_PRESS] * rhoj * rhoj * w
+            sum_rw += rij * (rhoj * w)
+    press = float(0.0)
+    if sum_w > 0.0:
+        press = wp.max((sum_pw + wp.dot(p.gravity, sum_rw)) / sum_w, 0.0)
+    r = p.rho0 * wp.pow(1.0 + press / p.eos_b, 1.0 / EOS_GAMMA_F)
+    rho[i] = r
+    eos_values(i, r, mass[i], p, eos)
+
+
+def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool):
+    """The force pass with its options fixed at compile time (FORCE_PASSES holds the four), so a pass
+    carries no registers or branches for sums it does not make."""
+
+    def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+                   cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+                   vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
+                   kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams,
+                   grad_rho_out: wp.array(dtype=wp.vec2),
+                   drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
+                   grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
+                   red_acc: wp.array(dtype=float), red_visc: wp.array(dtype=float), red_vel: wp.array(dtype=float)):
+        """Continuity (eq. 9 with delta-SPH), momentum (eq. 2 with eq. 4 viscosity) and shifting sums.
+
+        Fluid particles see every neighbour; boundary particles take only the continuity term from
+        fluid neighbours (DBC; with sph.boundary_density = extrapolated it is overwritten before use).
+        Density diffusion acts between fluid pairs. Particles of hinged bodies also take the momentum
+        terms from fluid neighbours: m a is then the fluid's force on that particle. The diffusion term
+        reads the gradients ``grad_rho``; ``with_gradient`` also writes each particle's renormalised
+        gradient at these positions into ``grad_rho_out`` (a different array); ``with_shift_terms``
+        sums the shifting terms, ``reduce_dt`` records the time-step criteria in the tank's slots.
+        """
+        i = wp.tid()
+        xi = pos[i]
+        vi = vel[i]
+        ei = eos[i]
+        rhoi = ei[EOS_RHO]
+        ki = kind[i]
+        is_fluid = ki == KIND_FLUID
+        takes_force = is_fluid or ki == KIND_HINGED
+        ci = ei[EOS_SOUND]
+        pri = ei[EOS_PRESS]
+        gri = grad_rho[i]
+
+        drho = float(0.0)
+        acc = wp.vec2(0.0, 0.0)
+        gc = wp.vec2(0.0, 0.0)
+        divr = float(0.0)
+        visc_max = float(0.0)
+        sum_gradient = is_fluid and p.ddt_kind == DDT_RENORMALIZED
+        grad_m = wp.mat22(0.0, 0.0, 0.0, 0.0)
+        grad_g = wp.vec2(0.0, 0.0)
+
+        c = cell_of_key(keys[i], p)
+        for dz in range(-p.cell_reach, p.cell_reach + 1):
+            rr = neighbour_row(c, dz, p, cell_start, cell_end)
+            for j in range(rr[0], rr[1]):
+                if j == i:
+                    continue
+                kj = kind[j]
+                j_fluid = kj == KIND_FLUID
+                if not is_fluid and not j_fluid:
+                    continue
+                rij = rel_pos(xi, pos[j])
+                r2 = wp.dot(rij, rij)
+                f = wendland_grad_factor(r2, p)
+                if f == 0.0:
+                    continue
+                gw = rij * f
+                vij = vi - vel[j]
+                ej = eos[j]
+                rhoj = ej[EOS_RHO]
+                vol_j = ej[EOS_VOLUME]
+                mj = vol_j * rhoj
+                drho += continuity_term(mj, vij, gw)
+                if not takes_force:
+                    continue
+                vr = wp.dot(vij, rij)
+                dot_rr2 = vr / (r2 + p.eta2)
+                if wp.static(reduce_dt):
+                    visc_max = wp.max(visc_max, wp.abs(dot_rr2))
+                alpha = p.alpha_visc_bound
+                if is_fluid and j_fluid:
+                    alpha = p.alpha_visc
+                acc -= momentum_term(gw, mj, pri, ej[EOS_PRESS],
+                                     artificial_viscosity(vr, dot_rr2, ci, ej[EOS_SOUND], rhoi, rhoj, alpha, p))
+                if is_fluid and j_fluid and p.ddt_kind != DDT_NONE:
+                    drho += density_diffusion_term(rhoi, rhoj, f, rij, gw, gri, grad_rho, j, vol_j, p)
+                    if wp.static(with_gradient):
+                        if sum_gradient:  # the terms of density_gradient_pass, in the same order
+                            grad_m += renormalization_term(rij, gw, vol_j)
+                            grad_g += density_gradient_term(rhoi, rhoj, gw, vol_j)
+                if wp.static(with_shift_terms):
+                    if is_fluid:
+                        gc += shifting_gradient_term(gw, vol_j)
+                        divr -= shifting_divergence_term(r2, f, vol_j)
+        drho_dt[i] = drho
+        if is_fluid:
+            acc += p.gravity
+        if wp.static(reduce_dt):
+            if is_fluid:
+                slot = c[0] * REDUCE_SLOTS + i % REDUCE_SLOTS  # each tank's own slots: its own time step
+                wp.atomic_max(red_acc, slot, wp.length(acc))
+                wp.atomic_max(red_visc, slot, visc_max)
+                wp.atomic_max(red_vel, slot, wp.length(vi))
+        accel[i] = acc
+        if wp.static(with_shift_terms):
+            grad_c[i] = gc
+            div_r[i] = divr
+        if wp.static(with_gradient):
+            if sum_gradient:
+                grad_rho_out[i] = renormalized_gradient(grad_m, grad_g)
+            else:
+                grad_rho_out[i] = wp.vec2(0.0, 0.0)
+
+    force_pass.__name__ = ("force_pass" + ("_shift" if with_shift_terms else "") + ("_dt" if reduce_dt else "")
+                           + ("_gradient" if with_gradient else ""))
+    force_pass.__qualname__ = force_pass.__name__
+    return wp.Kernel(force_pass)
+
+
+# (with_shift_terms, reduce_dt, with_gradient) -> kernel: the symplectic step's first pass (time step,
+# and the gradient with in_force_pass) and its second (shifting sums); Verlet's one pass (both).
+FORCE_PASSES = {flags: make_force_pass(*flags) for flags in
+                [(False, True, False), (False, True, True), (True, False, False), (True, True, False), (True, True, True)]}

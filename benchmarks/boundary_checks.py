@@ -1,0 +1,36 @@
+"""The dam break and still-water checks of the test suite with each boundary density (CPU).
+
+    python benchmarks/boundary_checks.py dam|still [OUT_DIR]
+
+Runs the scenes of tests/helpers.py with sph.boundary_density = continuity (DBC) and extrapolated and
+prints what the tests assert: the surge front's relative error against Martin & Moyce (1952), or the
+hydrostatic pressure error and the largest displacement in the second after settling.
+"""
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from helpers import dam_break, hydrostatic  # noqa: E402
+
+from solver.running.runner import run_case  # noqa: E402
+
+
+def main(which: str, out: Path):
+    for mode in ("continuity", "extrapolated"):
+        o = [f"sph.boundary_density={mode}"]
+        if which == "dam":
+            s = run_case(dam_break("run.duration_s=0.26", *o), out / f"dam_{mode}")
+            print(f"{mode:13s} diverged {s['diverged']}  front error against Martin & Moyce:",
+                  " ".join(f"{r['rel_error']:+.1%}" for r in s["martin_moyce"]), flush=True)
+        else:
+            s = run_case(hydrostatic(*o), out / f"still_{mode}")
+            print(f"{mode:13s} diverged {s['diverged']}  pressure error max {s['pressure_error_max']:.2%}"
+                  f"  largest displacement after settling {s['max_displacement_after_settling_dp']:.3f} dp", flush=True)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2 or sys.argv[1] not in ("dam", "still"):
+        sys.exit("usage: python benchmarks/boundary_checks.py dam|still [OUT_DIR]")
+    main(sys.argv[1], Path(sys.argv[2] if len(sys.argv) > 2 else "runs/boundary_checks"))

@@ -158,23 +158,26 @@ def test_restore_refuses_a_snapshot_of_another_scene():
 
 
 IN_FORCE_PASS = ("sph.density_gradient=in_force_pass",)
+EXTRAPOLATED_WALLS = ("sph.boundary_density=extrapolated",)
 
 
-def test_with_the_gradient_in_the_force_pass_a_tank_is_its_state_and_snapshot():
-    """sph.density_gradient = in_force_pass makes the last step's density gradient part of a tank's state:
-    a tank in a batch still equals that tank alone, and a tank restored from its snapshot (through the
+@pytest.mark.parametrize("extra", [IN_FORCE_PASS, EXTRAPOLATED_WALLS], ids=["gradient-in-force-pass", "extrapolated-walls"])
+def test_with_the_scheme_options_a_tank_is_its_state_and_snapshot(extra):
+    """sph.density_gradient = in_force_pass makes the last step's density gradient part of a tank's state;
+    sph.boundary_density = extrapolated adds a neighbour pass over the wall particles. With either, a
+    tank in a batch still equals that tank alone, and a tank restored from its snapshot (through the
     host) continues exactly as the original, which it would not if the snapshot lost the gradient."""
-    batch = make(2, extra=IN_FORCE_PASS)
+    batch = make(2, extra=extra)
     batch.set_pto_damping(np.array([[0.5], [3.0]]))
     batch.advance_to(0.1)
-    alone = make(1, block_steps=3, extra=IN_FORCE_PASS)
+    alone = make(1, block_steps=3, extra=extra)
     alone.set_pto_damping(3.0)
     alone.advance_to(0.1)
     assert_same(tank_state(batch, 1), tank_state(alone, 0))
 
     snap = alone.tank_snapshot_from_numpy(alone.save_tank(0).to_numpy())
     alone.advance_to(0.15)
-    other = make(1, extra=IN_FORCE_PASS)
+    other = make(1, extra=extra)
     other.restore_tank(0, snap)
     other.advance_to(0.15)
     assert_same(tank_state(other, 0), tank_state(alone, 0))

@@ -4,8 +4,9 @@ configs/validation/standing_wave.yaml: L = 0.5 m, d = 0.25 m, first mode (kd = p
 periods from the linear velocity field. Measured on this code (benchmarks/RESULTS.md, "Standing
 wave"): period -4.9 % / -4.1 % and loss 15 % / 9 % a period at 20 / 30 particles over the depth,
 against the 0.9 % / 0.6 % the artificial viscosity alone would take: the scheme dissipates an order
-of magnitude more than its viscosity, which issue 23 is to find and remove. The tolerances below hold
-today's state and fail if it gets worse or stops converging.
+of magnitude more than its viscosity. The tolerances below hold that state (DBC walls, the default)
+and fail if it gets worse or stops converging. Most of the period error is the DBC walls holding the
+contact line (RESULTS.md, "The contact line"): the last test runs the wave with extrapolated walls.
 """
 
 import math

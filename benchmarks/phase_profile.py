@@ -1,6 +1,6 @@
 """Wall time per phase of the symplectic step (solver.core.step), launched one by one on the bench scene.
 
-    python benchmarks/phase_profile.py [--device cpu] [--particles 20000] [--steps 30]
+    python benchmarks/phase_profile.py [--device cpu] [--particles 20000] [--steps 30] [--set KEY=VALUE ...]
 
 For the CPU, where `owsc bench --profile` (CUDA kernel timers) does not apply: each phase function is
 timed around its launches (Warp's CPU launches are synchronous).
@@ -23,17 +23,22 @@ def main() -> None:
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--particles", type=int, default=20000)
     ap.add_argument("--steps", type=int, default=30)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override, as for owsc run")
     a = ap.parse_args()
     wp.config.log_level = wp.LOG_WARNING
-    sim = Simulator(build_scene(bench_config(a.particles)), a.device)
+    sim = Simulator(build_scene(bench_config(a.particles, a.set)), a.device)
     sim.advance_steps(32)
     m, s, c, ws = sim.model, sim.state, sim.control, sim.ws
     pa, pb = s.particles, ws.alt
-    phases = [("sort", lambda: st.sort_particles(m, pa, pb, ws, s)),
+    lagged = st.gradient_in_force_pass(m)
+    phases = [("sort", lambda: st.sort_particles(m, pa, pb, ws, s, carry_gradient=lagged)),
+              ("density gradient", lambda: None if lagged else st.density_gradient(m, pb, ws)),
+              ("wall pressure", lambda: st.wall_pressure(m, pb, ws)),
               ("forces, first pass", lambda: st.forces(m, pb, ws, with_shift_terms=False, reduce_dt=True, first_pass=True)),
               ("time step", lambda: st.time_step(m, s, ws, pb)),
               ("bodies", lambda: st.bodies(m, s, c, ws, pb, 0.5, kb.STAGE_PREDICT)),
               ("predictor", lambda: st.predictor(m, s, ws, pb)),
+              ("wall pressure", lambda: st.wall_pressure(m, pb, ws)),
               ("forces, second pass", lambda: st.forces(m, pb, ws, with_shift_terms=True, reduce_dt=False)),
               ("bodies", lambda: st.bodies(m, s, c, ws, pb, 1.0, kb.STAGE_CORRECT)),
               ("corrector", lambda: st.corrector(m, s, ws, pb, pa)),

@@ -4,7 +4,7 @@ A flap scene is run from still water through the paddle's ramp, the travel of th
 flap and two periods of settling (solver.flume.analysis.arrival_time_s, the rule that starts the power window), then on
 through one more wave period, taking a snapshot of the tank at ``phases`` evenly spaced instants.
 The snapshots are cached in memory (per process) and on disk as one npz per scene, keyed by a hash
-of the resolved config, the device kind, the number of phases and the warm-up time.
+of the resolved config, the device kind, the number of phases, the warm-up time and the solver's code.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from solver.core.fingerprint import physics_fingerprint
 
 FORMAT = "owsc_env.warm_start/3"  # bump when the snapshot layout changes
 _MEMORY: dict[str, "WarmStart"] = {}
@@ -44,10 +45,11 @@ def phase_times_s(scene, warm_time_s: float, phases: int) -> np.ndarray:
 
 
 def cache_key(resolved_config, device_kind: str, phases: int, warm_time_s: float) -> str:
-    """Hash of the resolved one-tank config, the device kind ("cpu"/"cuda"), the phases and the warm-up."""
+    """Hash of the resolved one-tank config, the device kind ("cpu"/"cuda"), the phases, the warm-up and
+    the solver's code (solver.core.fingerprint: a changed scheme simulates its warm start again)."""
     cfg = replace(resolved_config, run=replace(resolved_config.run, tanks=1))
     text = json.dumps({"format": FORMAT, "config": cfg.to_dict(), "device": device_kind, "phases": phases,
-                       "warmup_s": float(warm_time_s)}, sort_keys=True, default=str)
+                       "warmup_s": float(warm_time_s), "code": physics_fingerprint()}, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 

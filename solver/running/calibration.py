@@ -16,7 +16,8 @@ and keeps the run closest to H.
 The measured height is the first harmonic at the structure gauge over the whole periods after the
 wave's arrival (``wave_height_structure_m`` of the waves case; a JONSWAP sea: ``hm0_structure_m``).
 The result is cached as JSON under CACHE/calibration/<key>.json, the key a hash of the empty tank's
-resolved config without the scale, so every case of one wave condition, dp and tank shares it.
+resolved config without the scale, so every case of one wave condition, dp and tank shares it, and of
+the solver's code (solver.core.fingerprint), so a changed scheme calibrates again.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..config import Config, FlapsConfig, PtoConfig, RunConfig, WavesConfig
+from ..core.fingerprint import physics_fingerprint
 from ..errors import ConfigError
 from ..flume.analysis import MIN_PERIODS_JONSWAP, MIN_PERIODS_REGULAR, arrival_time_s
 from . import output
@@ -99,7 +101,8 @@ def empty_tank_config(cfg: Config) -> Config:
 
 
 def cache_key(empty: Config) -> str:
-    text = json.dumps({"format": FORMAT, "config": empty.to_dict()}, sort_keys=True, default=str)
+    text = json.dumps({"format": FORMAT, "config": empty.to_dict(), "code": physics_fingerprint()}, sort_keys=True,
+                      default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 

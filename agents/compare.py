@@ -138,6 +138,8 @@ def main(argv: list[str] | None = None) -> int:
         kinds = [parse_spec(s) for s in args.policies]
     except ValueError as e:
         parser.error(f"argument --policy: {e}")
+    if args.count < 2:  # as owsc search: a log-spaced grid needs both ends
+        parser.error(f"argument --count: must be >= 2, got {args.count}")
     from solver.running import output
 
     import warp as wp

@@ -47,7 +47,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="owsc train", description=__doc__.split("\n\n")[0])
     p.add_argument("config", nargs="?", help="a flap scene (case: waves, flaps.count >= 1)")
     p.add_argument("--algo", choices=("ppo", "sac"), help="SB3 algorithm")
-    p.add_argument("--agent-config", default=DEFAULT_AGENT_CONFIG, help=f"hyperparameters (default {DEFAULT_AGENT_CONFIG})")
+    p.add_argument("--agent-config", default=None, help=f"hyperparameters (default {DEFAULT_AGENT_CONFIG})")
     p.add_argument("--timesteps", type=int, default=None, help="total tank-control steps (default: the agent config's)")
     p.add_argument("--num-envs", type=int, default=None, help="tanks in the simulation (default: the agent config's)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help="config override")
@@ -55,7 +55,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--torch-device", default="cpu", help="torch device of the networks (default cpu: small MLPs)")
     p.add_argument("--out", default=None, help="new or empty run folder (default runs/train/<config>/<timestamp>)")
     p.add_argument("--resume", default=None, metavar="DIR", help="continue the run in DIR")
-    p.add_argument("--seed", type=int, default=0, help="seed of the networks and the tanks' start phases (default 0)")
+    p.add_argument("--seed", type=int, default=None, help="seed of the networks and the tanks' start phases (default 0)")
     p.add_argument("--cache-dir", default=None, help="warm-start cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
@@ -131,7 +131,7 @@ def _resolve_new(args, parser) -> dict:
     if args.config is None or args.algo is None:
         parser.error("a CONFIG and --algo are needed (or --resume DIR)")
     try:
-        agent = agent_config.load(args.agent_config, args.algo)
+        agent = agent_config.load(args.agent_config or DEFAULT_AGENT_CONFIG, args.algo)
     except (OSError, ValueError) as e:
         parser.error(f"argument --agent-config: {e}")
     num_envs = args.num_envs if args.num_envs is not None else agent["n_envs"]
@@ -142,7 +142,7 @@ def _resolve_new(args, parser) -> dict:
     return {"env_id": agent_config.ENV_ID,
             "env": {"config": args.config, "overrides": list(args.overrides), "num_envs": num_envs, "args": agent["env"]},
             "agent": {"algo": args.algo, "agent_config": agent["source"], "hyperparams": agent["hyperparams"],
-                      "normalize": agent["hyperparams"].get("normalize", False), "seed": args.seed,
+                      "normalize": agent["hyperparams"].get("normalize", False), "seed": args.seed or 0,
                       "timesteps": timesteps, "checkpoint_steps": agent["checkpoint_steps"]},
             "commands": []}
 
@@ -205,6 +205,13 @@ def main(argv: list[str] | None = None) -> int:
 
     wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     if args.resume:
+        # The run folder fixes what these choose; silently ignoring them would train something else than asked.
+        fixed = {"CONFIG": args.config, "--algo": args.algo, "--agent-config": args.agent_config,
+                 "--num-envs": args.num_envs, "--set": args.overrides or None, "--out": args.out, "--seed": args.seed}
+        given = [name for name, v in fixed.items() if v is not None]
+        if given:
+            parser.error(f"argument --resume: {', '.join(given)} cannot change a run being resumed (its folder's "
+                         f"{CONFIG} fixes them); only --timesteps, --device, --torch-device, --cache-dir and --no-progress apply")
         run = Path(args.resume)
         try:
             with open(run / CONFIG) as f:

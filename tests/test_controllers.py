@@ -98,6 +98,12 @@ def test_gains_and_specs():
         parse_spec("nonsense")
 
 
+def test_compare_refuses_a_search_of_fewer_than_two_dampings(capsys):
+    with pytest.raises(SystemExit) as info:
+        compare_main([TINY, "--policy", "best-constant", "--count", "0", "--device", "cpu"])
+    assert info.value.code == 2 and "argument --count: must be >= 2, got 0" in capsys.readouterr().err
+
+
 def test_compare_identical_starts_in_one_batch(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

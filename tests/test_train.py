@@ -49,6 +49,17 @@ def test_resume_continues_the_step_count(run):
     assert len(yaml.safe_load((run / "config.yaml").read_text())["commands"]) == 2
 
 
+def test_resume_refuses_flags_its_run_folder_fixes(run, capsys):
+    before = (run / "config.yaml").read_text()
+    for extra in (["--algo", "sac"], ["--set", "pto.damping=2"], ["--seed", "3"], [TINY]):
+        with pytest.raises(SystemExit) as info:
+            train_main(["--resume", str(run), *extra, "--device", "cpu", "--no-progress"])
+        assert info.value.code == 2
+        err = capsys.readouterr().err
+        assert "cannot change a run being resumed" in err and (extra[0] if extra[0] != TINY else "CONFIG") in err
+    assert (run / "config.yaml").read_text() == before  # nothing recorded, nothing trained
+
+
 def test_saved_model_evaluates_reproducibly(run, tmp_path):
     energies = []
     for k in range(2):

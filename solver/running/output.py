@@ -51,16 +51,32 @@ def write_text(path: Path, text: str) -> None:
 
 
 def write_json(path: Path, obj) -> None:
-    write_text(path, json.dumps(obj, indent=2, default=_json_default) + "\n")
+    """``obj`` as strict JSON: a value that is not a finite number (NaN, inf: undefined, as a fit with too
+    few points) is written as null, since a bare NaN is not JSON and breaks other readers (jq, browsers)."""
+    write_text(path, json.dumps(_finite_or_null(obj), indent=2, default=_json_default, allow_nan=False) + "\n")
+
+
+def _finite_or_null(o):
+    if isinstance(o, dict):
+        return {k: _finite_or_null(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite_or_null(v) for v in o]
+    if isinstance(o, np.ndarray):
+        return _finite_or_null(o.tolist())
+    if isinstance(o, (float, np.floating)) and not np.isfinite(o):
+        return None
+    return o
 
 
 def write_csv(path: Path, rows: list[dict]) -> None:
-    """``rows`` as CSV, the columns every key of any row in first-seen order (a row without one: empty)."""
+    """``rows`` as CSV, the columns every key of any row in first-seen order (a row without one, or a
+    value that is not a finite number: empty, which pandas and pyarrow read as missing)."""
     buf = io.StringIO()
     if rows:
         w = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)))
         w.writeheader()
-        w.writerows(rows)
+        w.writerows([{k: ("" if isinstance(v, (float, np.floating)) and not np.isfinite(v) else v) for k, v in r.items()}
+                     for r in rows])
     write_text(path, buf.getvalue())
 
 
@@ -83,14 +99,15 @@ def write_table(parquet_path: Path, csv_path: Path, rows: list[dict], schema=Non
 
 
 def read_csv_columns(path: Path, columns: list[str]) -> dict[str, np.ndarray]:
-    """The named columns of a CSV file written by write_csv, as float arrays. A missing column (or an
-    empty file) raises MissingColumns naming the file and the columns."""
+    """The named columns of a CSV file written by write_csv, as float arrays (an empty cell: NaN, as
+    write_csv writes one). A missing column (or an empty file) raises MissingColumns naming the file
+    and the columns."""
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
     missing = [c for c in columns if not rows or c not in rows[0]]
     if missing:
         raise MissingColumns(f"{path} has no {', '.join(missing)} column" + ("s" if len(missing) > 1 else ""))
-    return {c: np.array([float(r[c]) for r in rows]) for c in columns}
+    return {c: np.array([float(r[c]) if r[c] != "" else np.nan for r in rows]) for c in columns}
 
 
 def write_npz(path: Path, **arrays) -> None:

@@ -2,7 +2,7 @@
 # One device call: the speed of this tree against e926f48 (the code before sessions 18-19 changed the step)
 # with and without sph.density_gradient = in_force_pass, the sealed WC4 H/dp 15 flap case and the WC4 flume
 # (H/dp 15) with sph.boundary_density = extrapolated (the flume also without), and the standing wave at
-# d/dp 100 with the free-surface threshold 1.9. About 5 minutes of an H200.
+# d/dp 100 with the free-surface threshold 1.9 (and the flap with it). About 6 minutes of an H200.
 # Usage on the GPU machine: bash benchmarks/gpu_walls.sh OUTDIR OLD_TREE.tar
 #   (OLD_TREE.tar: `git archive e926f48 solver configs pyproject.toml`)
 set -uo pipefail
@@ -19,6 +19,11 @@ echo "== flap, sealed WC4 H/dp 15, extrapolated walls"
 timeout 90 python3 -m solver.cli run $cfg --device cuda --no-progress --set sph.boundary_density=extrapolated --out $o/runs/flap_ex > $o/runs/flap_ex.log 2>&1
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('steps', s['steps'], 'wall', round(s['wall_time_s'],1), 'P_e', s.get('mean_power_w'), 'theta', s.get('theta_amplitude_rad'), 'diverged', s.get('diverged'), s.get('divergence'))" $o/runs/flap_ex/summary.json
 rm -f $o/runs/flap_ex/particles_final.npz $o/runs/flap_ex/checkpoint.npz
+echo "== flap, extrapolated walls and shifting's free-surface threshold 1.9"
+timeout 90 python3 -m solver.cli run $cfg --device cuda --no-progress --set sph.boundary_density=extrapolated \
+  --set sph.shifting.free_surface_threshold=1.9 --out $o/runs/flap_ex_fs19 > $o/runs/flap_ex_fs19.log 2>&1
+python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('steps', s['steps'], 'wall', round(s['wall_time_s'],1), 'P_e', s.get('mean_power_w'), 'theta', s.get('theta_amplitude_rad'), 'diverged', s.get('diverged'), s.get('divergence'))" $o/runs/flap_ex_fs19/summary.json
+rm -f $o/runs/flap_ex_fs19/particles_final.npz $o/runs/flap_ex_fs19/checkpoint.npz
 echo "== flume WC4 H/dp 15"
 timeout 130 bash benchmarks/gpu_waves.sh $o/w "4:15:sph.boundary_density=extrapolated 4:15" 60
 echo "== standing wave d/dp 100, a 16 mm: free-surface threshold 1.9"

@@ -1,12 +1,13 @@
 """The dam break and still-water checks of the test suite with each boundary density (CPU).
 
-    python benchmarks/boundary_checks.py dam|still|waves [OUT_DIR]
+    python benchmarks/boundary_checks.py dam|still|waves [OUT_DIR] [KEY=VALUE ...]
 
 Runs the scenes of the tests with sph.boundary_density = continuity (DBC) and extrapolated and prints
 what the tests assert: the surge front's relative error against Martin & Moyce (1952), the hydrostatic
 pressure error and the largest displacement in the second after settling (tests/helpers.py), or for
 the coarse flume of tests/test_waves_run.py (H/dp 2), run to 10 s so that the gauges from L/2 on have
 whole periods, the height error, the incident wave's loss per wavelength and the reflection.
+KEY=VALUE: further config overrides for both runs (e.g. sph.shifting.free_surface_threshold=1.9).
 """
 
 import sys
@@ -21,9 +22,9 @@ from solver.config import load_config  # noqa: E402
 from solver.running.runner import run_case  # noqa: E402
 
 
-def main(which: str, out: Path):
+def main(which: str, out: Path, extra: list[str]):
     for mode in ("continuity", "extrapolated"):
-        o = [f"sph.boundary_density={mode}"]
+        o = [f"sph.boundary_density={mode}", *extra]
         if which == "dam":
             s = run_case(dam_break("run.duration_s=0.26", *o), out / f"dam_{mode}")
             print(f"{mode:13s} diverged {s['diverged']}  front error against Martin & Moyce:",
@@ -41,5 +42,5 @@ def main(which: str, out: Path):
 
 if __name__ == "__main__":
     if len(sys.argv) < 2 or sys.argv[1] not in ("dam", "still", "waves"):
-        sys.exit("usage: python benchmarks/boundary_checks.py dam|still|waves [OUT_DIR]")
-    main(sys.argv[1], Path(sys.argv[2] if len(sys.argv) > 2 else "runs/boundary_checks"))
+        sys.exit("usage: python benchmarks/boundary_checks.py dam|still|waves [OUT_DIR] [KEY=VALUE ...]")
+    main(sys.argv[1], Path(sys.argv[2] if len(sys.argv) > 2 else "runs/boundary_checks"), sys.argv[3:])

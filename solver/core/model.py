@@ -157,6 +157,7 @@ def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     p.grad_factor = -5.0 * p.kernel_norm / (h * h)
     p.alpha_visc = s.alpha_visc
     p.alpha_visc_bound = s.alpha_visc * s.visco_bound_factor
+    p.walls_extrapolated = 1 if s.boundary_density == "extrapolated" else 0
     p.eta2 = 0.01 * h * h
     p.ddt_kind = DDT_KINDS[s.density_diffusion] if s.delta > 0 else DDT_NONE
     p.ddt_coef = s.delta * h * c0

@@ -147,9 +147,9 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
 
 # ---------------------------------------------------------------- 2b. boundary pressure
 def wall_pressure(model: Model, a: ParticleArrays, ws: Workspace):
-    """sph.boundary_density = extrapolated: the boundary particles' density and EOS records from the
-    fluid around them, before a force pass reads them; nothing for DBC's continuity."""
-    if model.config.sph.boundary_density != "extrapolated":
+    """sph.boundary_density = extrapolated: the fixed walls' density and EOS records from the fluid
+    around them, before a force pass reads them; nothing for DBC's continuity."""
+    if not model.params.walls_extrapolated:
         return
     wp.launch(kf.wall_pressure_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.kind, a.mass,
                                                        model.params, a.rho, ws.eos],

@@ -6,7 +6,7 @@ rounding; every pairwise quantity is formed as a float64 difference and then hel
 
 import warp as wp
 
-from ..constants import (CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
+from ..constants import (CLOCK_T, EOS_GAMMA, EOS_GAMMA_F, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
                          FAIL_Z)
 
 # Density-diffusion variants (config names map to these in solver.model).
@@ -40,6 +40,7 @@ class SphParams:
     grad_factor: float  # -5 * kernel_norm / h^2: grad W = r_ij * grad_factor * (1 - q/2)^3
     alpha_visc: float  # Monaghan artificial viscosity alpha
     alpha_visc_bound: float  # alpha between fluid and boundary particles (alpha times sph.visco_bound_factor)
+    walls_extrapolated: int  # 1: fixed walls take their pressure from the fluid (sph.boundary_density = extrapolated)
     eta2: float  # 0.01 h^2 (m^2)
     ddt_kind: int
     ddt_coef: float  # delta * h * c0 (m^2/s)
@@ -92,6 +93,12 @@ def eos_pressure(rho: float, p: SphParams) -> float:
     x2 = x * x
     x4 = x2 * x2
     return p.eos_b * (x4 * x2 * x - 1.0)
+
+
+@wp.func
+def eos_density(press: float, p: SphParams) -> float:
+    """The density of a pressure (Pa) by the inverse Cole EOS, rho0 (1 + p / B)^(1 / gamma) (kg/m^3)."""
+    return p.rho0 * wp.pow(wp.max(1.0 + press / p.eos_b, 0.0), 1.0 / EOS_GAMMA_F)
 
 
 @wp.func

@@ -10,7 +10,7 @@ import warp as wp
 
 from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED, KIND_WALL
 from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, EOS_PRESS, EOS_RHO, EOS_SOUND, EOS_VOLUME,
-                     REDUCE_SLOTS, SphParams, eos_values, rel_pos, wendland_grad_factor, wendland_w)
+                     REDUCE_SLOTS, SphParams, eos_density, eos_values, rel_pos, wendland_grad_factor, wendland_w)
 from .neighbours import cell_of_key, neighbour_row
 
 # The neighbour passes are arithmetic-bound; approximate division and sqrt are accurate enough
@@ -185,14 +185,14 @@ def wall_pressure_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtyp
     press = float(0.0)
     if sum_w > 0.0:
         press = wp.max((sum_pw + wp.dot(p.gravity, sum_rw)) / sum_w, 0.0)
-    r = p.rho0 * wp.pow(1.0 + press / p.eos_b, 1.0 / EOS_GAMMA_F)
+    r = eos_density(press, p)
     rho[i] = r
     eos_values(i, r, mass[i], p, eos)
 
 
 def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool):
-    """The force pass with its options fixed at compile time (FORCE_PASSES holds the four), so a pass
-    carries no registers or branches for sums it does not make."""
+    """The force pass with its options fixed at compile time (FORCE_PASSES holds the five in use), so a
+    pass carries no registers or branches for sums it does not make."""
 
     def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
                    cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
@@ -205,7 +205,8 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
         """Continuity (eq. 9 with delta-SPH), momentum (eq. 2 with eq. 4 viscosity) and shifting sums.
 
         Fluid particles see every neighbour; boundary particles take only the continuity term from
-        fluid neighbours (DBC; with sph.boundary_density = extrapolated it is overwritten before use).
+        fluid neighbours (DBC), except fixed walls whose pressure wall_pressure_pass sets (sph.boundary_density
+        = extrapolated): they sum nothing and their density rate is 0.
         Density diffusion acts between fluid pairs. Particles of hinged bodies also take the momentum
         terms from fluid neighbours: m a is then the fluid's force on that particle. The diffusion term
         reads the gradients ``grad_rho``; ``with_gradient`` also writes each particle's renormalised
@@ -234,7 +235,10 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
         grad_g = wp.vec2(0.0, 0.0)
 
         c = cell_of_key(keys[i], p)
-        for dz in range(-p.cell_reach, p.cell_reach + 1):
+        reach = p.cell_reach
+        if ki == KIND_WALL and p.walls_extrapolated != 0:
+            reach = -1  # no rows: the wall's density is not summed here
+        for dz in range(-reach, reach + 1):
             rr = neighbour_row(c, dz, p, cell_start, cell_end)
             for j in range(rr[0], rr[1]):
                 if j == i:

@@ -135,7 +135,6 @@ def test_a_far_flap_that_grows_the_sized_tank_is_warned():
 def test_a_run_that_fails_to_start_leaves_no_folder(tmp_path, monkeypatch):
     from solver import cli
     from solver.core.simulator import Simulator
-    from solver.scene.build import build_scene
 
     def broken(self, *args, **kwargs):
         raise RuntimeError("device lost")

@@ -132,7 +132,6 @@ def test_sigterm_stops_at_a_checkpoint_and_resume_loses_nothing(tmp_path, monkey
     from solver.errors import RunStopped
     from solver.running.runner import CHECKPOINT, run_case
     from solver.core.simulator import Simulator
-    from solver.scene.build import build_scene
 
     args = ["sph.dp=0.02", "run.duration_s=0.06", "run.output_interval_s=0.01", "run.progress=false"]
     whole = run_case(load_config("configs/validation/dam_break.yaml", args), tmp_path / "whole", device="cpu")

@@ -1,7 +1,6 @@
 """The sweep's Richardson extrapolation and table on synthetic data (no simulation)."""
 
 import json
-from pathlib import Path
 
 import pytest
 

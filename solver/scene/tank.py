@@ -59,8 +59,6 @@ def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
     them) where a flap's footprint reaches the paddle's stroke or the far wall, or comes closer to a
     neighbour's than 2 dp (a column of water between them; closer, the bodies and particles overlap).
     """
-    from ..bodies import flaps
-
     t, dp, f = cfg.tank, cfg.sph.dp, cfg.flaps
     x0, length = t.x0_m, round(t.length_m / dp) * dp
     given = f.x_m is not None
@@ -131,8 +129,6 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     owners = [np.full(len(fluid), -1, np.int32), np.full(len(bed), -1, np.int32),
               np.where(left_kind == KIND_MOVING, 0, -1).astype(np.int32), np.full(len(right), -1, np.int32)]
     if cfg.flaps.count:
-        from ..bodies import flaps
-
         props = flaps.properties(cfg.flaps)
         taken = set()
         for i, hinge_x in enumerate(flap_hinges_m(cfg, wave_scene)):

@@ -46,7 +46,7 @@ class TankConfig:
 class ShiftingConfig:
     enabled: bool = spec(True, "-", "particle shifting (Lind et al. 2012, DualSPHysics form)")
     coefficient: float = spec(-2.0, "-", "A in dr = A h |v| dt grad(C); negative pushes particles down the concentration gradient", lt=0)
-    free_surface_threshold: float = spec(1.5, "-", "particles with div(r) below this are treated as free surface and not shifted", gt=0, lt=2)
+    free_surface_threshold: float = spec(1.5, "-", "particles with div(r) below this are treated as free surface and not shifted; 1.9 also leaves the band just below the surface unshifted, which halves the standing wave's loss (an option until checked on the converged flap case: benchmarks/RESULTS.md)", gt=0, lt=2)
 
 
 @dataclass

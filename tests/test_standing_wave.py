@@ -91,3 +91,17 @@ def test_extrapolated_walls_free_the_contact_line(tmp_path):
     assert s["crossings"] >= 5
     assert abs(s["period_error"]) < 0.02
     assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.07
+
+
+def test_surface_band_left_unshifted_halves_the_loss(tmp_path):
+    """What extrapolated walls leave of the loss is mostly particle shifting in the band just below the
+    free surface (1.5 <= div r < 1.9; benchmarks/RESULTS.md, "Standing wave (issue 23), session 20"):
+    over six periods at d/dp 20 and a = 16 mm the loss is 7.3 % a period with the default threshold
+    1.5 and 3.5 % with sph.shifting.free_surface_threshold = 1.9, the period -1.5 % and -0.7 %. The
+    bounds fail if the band's share comes back (halfway between the two measured losses)."""
+    cfg = load_config(CONFIG, ["sph.boundary_density=extrapolated", "standing_wave.amplitude_m=0.016",
+                               "sph.shifting.free_surface_threshold=1.9", "run.duration_s=5.2"])
+    s = run_case(cfg, tmp_path / "unshifted_band", device="cpu")
+    assert not s["diverged"] and s["crossings"] >= 11
+    assert abs(s["period_error"]) < 0.01
+    assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.055

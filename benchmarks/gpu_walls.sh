@@ -8,22 +8,15 @@
 set -uo pipefail
 o=${1:?output folder}; old_tar=${2:?old tree tar}
 export PYTHONUNBUFFERED=1
-mkdir -p $o/runs /tmp/old && tar -xf "$old_tar" -C /tmp/old
-cfg=$PWD/benchmarks/results/gpu_flap_wc4_seal/sized_hdp15/config.yaml
+mkdir -p $o /tmp/old && tar -xf "$old_tar" -C /tmp/old
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 b() { python3 -m solver.cli bench --device cuda --steps 300 --sizes 10k,250k,1m,4m "$@" 2>&1 >/dev/null | grep -v "^Module"; }
 echo "== this tree: bench"; b --out $o/bench_new.json
 echo "== this tree, in_force_pass: bench"; b --set sph.density_gradient=in_force_pass --out $o/bench_ifp.json
 ( cd /tmp/old && echo "== e926f48: bench" && b --out $o/bench_old.json )
-echo "== flap, sealed WC4 H/dp 15, extrapolated walls"
-timeout 90 python3 -m solver.cli run $cfg --device cuda --no-progress --set sph.boundary_density=extrapolated --out $o/runs/flap_ex > $o/runs/flap_ex.log 2>&1
-python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('steps', s['steps'], 'wall', round(s['wall_time_s'],1), 'P_e', s.get('mean_power_w'), 'theta', s.get('theta_amplitude_rad'), 'diverged', s.get('diverged'), s.get('divergence'))" $o/runs/flap_ex/summary.json
-rm -f $o/runs/flap_ex/particles_final.npz $o/runs/flap_ex/checkpoint.npz
-echo "== flap, extrapolated walls and shifting's free-surface threshold 1.9"
-timeout 90 python3 -m solver.cli run $cfg --device cuda --no-progress --set sph.boundary_density=extrapolated \
-  --set sph.shifting.free_surface_threshold=1.9 --out $o/runs/flap_ex_fs19 > $o/runs/flap_ex_fs19.log 2>&1
-python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('steps', s['steps'], 'wall', round(s['wall_time_s'],1), 'P_e', s.get('mean_power_w'), 'theta', s.get('theta_amplitude_rad'), 'diverged', s.get('diverged'), s.get('divergence'))" $o/runs/flap_ex_fs19/summary.json
-rm -f $o/runs/flap_ex_fs19/particles_final.npz $o/runs/flap_ex_fs19/checkpoint.npz
+echo "== flap, sealed WC4 H/dp 15: extrapolated walls, and with shifting's free-surface threshold 1.9"
+timeout 180 bash benchmarks/gpu_flap_variants.sh $o/flap15 15 \
+  "ex:sph.boundary_density=extrapolated ex_fs19:sph.boundary_density=extrapolated,sph.shifting.free_surface_threshold=1.9" 90
 echo "== flume WC4 H/dp 15"
 timeout 130 bash benchmarks/gpu_waves.sh $o/w "4:15:sph.boundary_density=extrapolated 4:15" 60
 echo "== standing wave d/dp 100, a 16 mm: free-surface threshold 1.9"

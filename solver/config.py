@@ -178,6 +178,8 @@ class RunConfig:
     vtk_times_s: list[float] | None = spec(None, "s", "also write vtk/particles_tT.vtk at exactly these times (no extra time-series rows)", ge=0)
     checkpoint_every_s: float = spec(120.0, "s wall", "write checkpoint.npz this often (wall-clock) so `owsc run --resume DIR` can continue; 0 = never", ge=0)
     cuda_block_dim: int = spec(256, "threads", "CUDA block size of the two neighbour passes (a tuning knob; no effect on results)", ge=32, le=1024)
+    cpu_threads: int = spec(0, "threads", "CPU only: threads the neighbour passes are split over (0 = every core "
+                            "this process may use; results are bit for bit the same for any count)", ge=0, le=256)
     cells_per_support: int = spec(2, "-", "neighbour cells across the kernel support 2h: 2 = cells of h, 5 x 5 searched (fewer candidates: 1.2-1.3x faster on an H100, benchmarks/RESULTS.md); 1 = cells of 2h, 3 x 3; a speed knob, results equal to rounding", ge=1, le=3)
 
 

@@ -95,3 +95,26 @@ def test_verlet_and_symplectic_agree_on_the_early_collapse():
         parts = sim.particles()
         fronts[integ] = parts["pos"][parts["kind"] == 0, 0].max()
     assert fronts["verlet"] == pytest.approx(fronts["symplectic"], rel=0.05)
+
+
+def test_cpu_threads_split_the_passes_without_changing_a_bit():
+    """run.cpu_threads splits the neighbour passes into chunks launched at once (solver.core.launch); the
+    chunks write disjoint particles and time-step slots, so any thread count gives the same numbers. Two
+    tanks of ~6,000 particles in three chunks: a tank's slots are shared by two chunks."""
+    runs = {}
+    for threads in (1, 3):
+        sim = Simulator(build_scene(dam_break("run.tanks=2", "run.duration_s=0.1", f"run.cpu_threads={threads}")), "cpu")
+        assert sim.ws.launcher.threads == threads
+        sim.advance_to(0.01)
+        runs[threads] = (sim.steps, sim.particles())
+    assert runs[1][0] == runs[3][0] > 10
+    for key in ("pos", "vel", "rho"):
+        np.testing.assert_array_equal(runs[1][1][key], runs[3][1][key])
+
+
+def test_cpu_threads_resolve_to_the_available_cores():
+    from solver.core.launch import available_cores, resolve_cpu_threads
+
+    assert resolve_cpu_threads(0) == available_cores() >= 1
+    assert resolve_cpu_threads(5) == 5
+    assert resolve_cpu_threads(10_000) == 256  # REDUCE_SLOTS: every chunk keeps a time-step slot

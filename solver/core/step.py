@@ -58,6 +58,7 @@ from .kernels import integrate as ki
 from .kernels import interactions as kf
 from .kernels import neighbours as kn
 from .kernels.common import DDT_RENORMALIZED, REDUCE_SLOTS
+from .launch import ParticleLauncher, resolve_cpu_threads
 from .model import Control, Model, ParticleArrays, State
 
 
@@ -88,6 +89,7 @@ class Workspace:
     running: wp.array  # int32 [1 while a healthy tank is short of its end time and the block has steps left]
     torque_terms: wp.array  # float per particle id: each hinged particle's share of its body's fluid torque
     key_bits: int
+    launcher: ParticleLauncher  # the neighbour passes' launches (split over run.cpu_threads on the CPU)
 
     @staticmethod
     def create(model: Model) -> "Workspace":
@@ -109,7 +111,8 @@ class Workspace:
             fail_vals=wp.zeros((model.n_tanks, 4), wp.float64, device=dev),
             block=wp.zeros(1, wp.int32, device=dev), running=wp.zeros(1, wp.int32, device=dev),
             torque_terms=wp.zeros(n, float, device=dev),
-            key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))))
+            key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))),
+            launcher=ParticleLauncher(dev, n, resolve_cpu_threads(model.config.run.cpu_threads)))
 
 
 # ---------------------------------------------------------------- 1. sort (and the EOS values)
@@ -140,9 +143,8 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
     p = model.params
     if p.ddt_kind != DDT_RENORMALIZED:
         return
-    wp.launch(kf.density_gradient_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, ws.eos, a.kind,
-                                                          p, ws.grad_rho],
-              device=model.device, block_dim=model.config.run.cuda_block_dim)
+    ws.launcher.launch(kf.density_gradient_pass, [ws.keys, ws.cell_start, ws.cell_end, a.pos, ws.eos, a.kind, p,
+                                                  ws.grad_rho], block_dim=model.config.run.cuda_block_dim)
 
 
 # ---------------------------------------------------------------- 2b. boundary pressure
@@ -151,9 +153,8 @@ def wall_pressure(model: Model, a: ParticleArrays, ws: Workspace):
     around them, before a force pass reads them; nothing for DBC's continuity."""
     if not model.params.walls_extrapolated:
         return
-    wp.launch(kf.wall_pressure_pass, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.kind, a.mass,
-                                                       model.params, a.rho, ws.eos],
-              device=model.device, block_dim=model.config.run.cuda_block_dim)
+    ws.launcher.launch(kf.wall_pressure_pass, [ws.keys, ws.cell_start, ws.cell_end, a.pos, a.kind, a.mass,
+                                               model.params, a.rho, ws.eos], block_dim=model.config.run.cuda_block_dim)
 
 
 # ---------------------------------------------------------------- 3. forces (continuity, momentum, diffusion, shifting sums)
@@ -164,10 +165,10 @@ def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: boo
     with_gradient = first_pass and gradient_in_force_pass(model)
     grad_in = ws.grad_lag if with_gradient else ws.grad_rho
     kernel = kf.FORCE_PASSES[(with_shift_terms, reduce_dt, with_gradient)]
-    wp.launch(kernel, model.n, inputs=[ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind, grad_in,
-                                        model.params, ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r,
-                                        ws.red_acc, ws.red_visc, ws.red_vel],
-              device=model.device, block_dim=model.config.run.cuda_block_dim)
+    ws.launcher.launch(kernel, [ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind, grad_in,
+                                model.params, ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r,
+                                ws.red_acc, ws.red_visc, ws.red_vel], with_slots=True,
+                       block_dim=model.config.run.cuda_block_dim)
 
 
 # ---------------------------------------------------------------- 4. time step

@@ -116,12 +116,13 @@ def renormalized_gradient(m: wp.mat22, g: wp.vec2) -> wp.vec2:
 
 
 @wp.kernel
-def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+def density_gradient_pass(first: int, keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
                           cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                           eos: wp.array(dtype=wp.vec4), kind: wp.array(dtype=wp.int32), p: SphParams,
                           grad_rho: wp.array(dtype=wp.vec2)):
-    """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only."""
-    i = wp.tid()
+    """<grad rho>^L_i of eq. (11): kernel gradient renormalised by L_i, fluid neighbours only (particles
+    from slot ``first`` on: solver.core.launch)."""
+    i = first + wp.tid()
     if kind[i] != KIND_FLUID:
         grad_rho[i] = wp.vec2(0.0, 0.0)
         return
@@ -150,7 +151,7 @@ def density_gradient_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(d
 
 
 @wp.kernel
-def wall_pressure_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+def wall_pressure_pass(first: int, keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
                        cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d), kind: wp.array(dtype=wp.int32),
                        mass: wp.array(dtype=float), p: SphParams, rho: wp.array(dtype=float),
                        eos: wp.array(dtype=wp.vec4)):
@@ -158,8 +159,9 @@ def wall_pressure_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtyp
     (Adami, Hu & Adams 2012, eq. 27, for a wall at rest), p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf)
     / sum_f W_wf with r_wf = x_w - x_f, held at p_w >= 0 so a wall never pulls on the fluid; a dry
     boundary particle (no fluid within 2h) is at rest density. Its density follows by the inverse EOS
-    and its EOS record is rewritten; fluid records are only read, so boundary threads do not race."""
-    i = wp.tid()
+    and its EOS record is rewritten; fluid records are only read, so boundary threads do not race.
+    Particles from slot ``first`` on (solver.core.launch)."""
+    i = first + wp.tid()
     if kind[i] != KIND_WALL:  # moving and hinged bodies keep DBC: their acceleration would belong in p_w
         return
     xi = pos[i]
@@ -194,8 +196,8 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
     """The force pass with its options fixed at compile time (FORCE_PASSES holds the five in use), so a
     pass carries no registers or branches for sums it does not make."""
 
-    def force_pass(keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
-                   cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+    def force_pass(first: int, slot_base: int, slot_count: int,
+                   keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32), cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                    vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
                    kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams,
                    grad_rho_out: wp.array(dtype=wp.vec2),
@@ -211,9 +213,11 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
         terms from fluid neighbours: m a is then the fluid's force on that particle. The diffusion term
         reads the gradients ``grad_rho``; ``with_gradient`` also writes each particle's renormalised
         gradient at these positions into ``grad_rho_out`` (a different array); ``with_shift_terms``
-        sums the shifting terms, ``reduce_dt`` records the time-step criteria in the tank's slots.
+        sums the shifting terms, ``reduce_dt`` records the time-step criteria in the tank's slots
+        slot_base + (i - first) % slot_count (a split CPU launch gives each chunk slots of its own:
+        solver.core.launch).
         """
-        i = wp.tid()
+        i = first + wp.tid()
         xi = pos[i]
         vi = vel[i]
         ei = eos[i]
@@ -285,7 +289,7 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
             acc += p.gravity
         if wp.static(reduce_dt):
             if is_fluid:
-                slot = c[0] * REDUCE_SLOTS + i % REDUCE_SLOTS  # each tank's own slots: its own time step
+                slot = c[0] * REDUCE_SLOTS + slot_base + (i - first) % slot_count  # each tank's own slots: its own dt
                 wp.atomic_max(red_acc, slot, wp.length(acc))
                 wp.atomic_max(red_visc, slot, visc_max)
                 wp.atomic_max(red_vel, slot, wp.length(vi))

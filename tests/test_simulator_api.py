@@ -118,3 +118,27 @@ def test_cpu_threads_resolve_to_the_available_cores():
     assert resolve_cpu_threads(0) == available_cores() >= 1
     assert resolve_cpu_threads(5) == 5
     assert resolve_cpu_threads(10_000) == 256  # REDUCE_SLOTS: every chunk keeps a time-step slot
+
+
+_FORKED = {}
+
+
+def _advance_in_child(t_end):
+    sim = _FORKED["sim"]
+    sim.advance_to(t_end)
+    return sim.particles()["pos"]
+
+
+def test_cpu_threads_work_in_a_forked_child():
+    """A simulator whose thread pool started before a fork (multiprocessing's fork start method) keeps
+    stepping in the child, which has none of the parent's worker threads, and gives the parent's numbers."""
+    import multiprocessing as mp
+
+    sim = Simulator(build_scene(dam_break("run.tanks=2", "run.duration_s=0.1", "run.cpu_threads=2")), "cpu")
+    assert sim.ws.launcher.threads == 2
+    sim.advance_to(0.004)  # the pool exists now
+    _FORKED["sim"] = sim
+    with mp.get_context("fork").Pool(1) as pool:
+        child = pool.apply_async(_advance_in_child, (0.008,)).get(timeout=120)
+    sim.advance_to(0.008)
+    np.testing.assert_array_equal(child, sim.particles()["pos"])

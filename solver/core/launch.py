@@ -51,7 +51,8 @@ class ParticleLauncher:
         slot_count = REDUCE_SLOTS // chunks
         self.device = device
         self.chunks = [(bounds[k], bounds[k + 1] - bounds[k], k * slot_count, slot_count) for k in range(chunks)]
-        self._pool = ThreadPoolExecutor(max_workers=chunks - 1, thread_name_prefix="owsc-cpu") if chunks > 1 else None
+        self._pool = None
+        self._pool_pid = None
 
     @property
     def threads(self) -> int:
@@ -63,15 +64,13 @@ class ParticleLauncher:
             head = [first, slot_base, slot_count] if with_slots else [first]
             wp.launch(kernel, count, inputs=head + inputs, device=self.device, block_dim=block_dim)
 
-        if self._pool is None:
+        if len(self.chunks) == 1:
             one(self.chunks[0])
             return
+        if self._pool_pid != os.getpid():  # first use, or a forked child: the parent's workers are not here
+            self._pool = ThreadPoolExecutor(max_workers=len(self.chunks) - 1, thread_name_prefix="owsc-cpu")
+            self._pool_pid = os.getpid()
         pending = [self._pool.submit(one, c) for c in self.chunks[1:]]
         one(self.chunks[0])
         for f in pending:
             f.result()  # re-raises a chunk's error here
-
-    def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True)
-            self._pool = None

@@ -25,6 +25,9 @@ Phases (function: kernel):
                        non-finite values, density band, walls).
 7. clock               ``advance_clock``: integrate.advance_clock (t += dt, landing on t_end).
 
+The neighbour passes (2 and 3) go through the workspace's ParticleLauncher (solver.core.launch): one
+launch on CUDA, the particle range split over run.cpu_threads threads on the CPU.
+
 The symplectic step sorts once, into the workspace's second particle buffer, where the predictor
 and the corrector's force pass both work; the corrector writes the step's result back into the
 State's buffer slot for slot, so after a whole step the data is where it started (a captured CUDA

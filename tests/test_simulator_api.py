@@ -113,11 +113,12 @@ def test_cpu_threads_split_the_passes_without_changing_a_bit():
 
 
 def test_cpu_threads_resolve_to_the_available_cores():
+    from solver.core.kernels.common import REDUCE_SLOTS
     from solver.core.launch import available_cores, resolve_cpu_threads
 
     assert resolve_cpu_threads(0) == available_cores() >= 1
     assert resolve_cpu_threads(5) == 5
-    assert resolve_cpu_threads(10_000) == 256  # REDUCE_SLOTS: every chunk keeps a time-step slot
+    assert resolve_cpu_threads(10_000) == REDUCE_SLOTS == 256  # every chunk keeps a time-step slot
 
 
 _FORKED = {}

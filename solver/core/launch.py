@@ -39,17 +39,17 @@ def resolve_cpu_threads(requested: int) -> int:
 
 class ParticleLauncher:
     """Launches a pass over n particles as ``kernel(first, [slot_base, slot_count,] *inputs)`` on
-    chunks [first, first + count): the whole range on CUDA (one launch, graph-capturable), up to
-    ``threads`` chunks on the CPU. A kernel that takes the slot arguments writes its per-tank maxima
+    chunks [first, first + count): the whole range on CUDA (one launch of ``block_dim`` threads a
+    block, graph-capturable), up to ``threads`` chunks on the CPU. A kernel that takes the slot arguments writes its per-tank maxima
     to slots slot_base + (i - first) % slot_count of its tank."""
 
-    def __init__(self, device, n: int, threads: int):
+    def __init__(self, device, n: int, threads: int, block_dim: int):
         chunks = 1
         if device.is_cpu:
             chunks = max(1, min(threads, n // MIN_PARTICLES_PER_CHUNK))
         bounds = [n * k // chunks for k in range(chunks + 1)]
         slot_count = REDUCE_SLOTS // chunks
-        self.device = device
+        self.device, self.block_dim = device, block_dim
         self.chunks = [(bounds[k], bounds[k + 1] - bounds[k], k * slot_count, slot_count) for k in range(chunks)]
         self._pool = None
         self._pool_pid = None
@@ -58,11 +58,11 @@ class ParticleLauncher:
     def threads(self) -> int:
         return len(self.chunks)
 
-    def launch(self, kernel, inputs: list, with_slots: bool = False, block_dim: int | None = None) -> None:
+    def launch(self, kernel, inputs: list, with_slots: bool = False) -> None:
         def one(chunk):
             first, count, slot_base, slot_count = chunk
             head = [first, slot_base, slot_count] if with_slots else [first]
-            wp.launch(kernel, count, inputs=head + inputs, device=self.device, block_dim=block_dim)
+            wp.launch(kernel, count, inputs=head + inputs, device=self.device, block_dim=self.block_dim)
 
         if len(self.chunks) == 1:
             one(self.chunks[0])

@@ -115,7 +115,8 @@ class Workspace:
             block=wp.zeros(1, wp.int32, device=dev), running=wp.zeros(1, wp.int32, device=dev),
             torque_terms=wp.zeros(n, float, device=dev),
             key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))),
-            launcher=ParticleLauncher(dev, n, resolve_cpu_threads(model.config.run.cpu_threads)))
+            launcher=ParticleLauncher(dev, n, resolve_cpu_threads(model.config.run.cpu_threads),
+                                      block_dim=model.config.run.cuda_block_dim))
 
 
 # ---------------------------------------------------------------- 1. sort (and the EOS values)
@@ -147,7 +148,7 @@ def density_gradient(model: Model, a: ParticleArrays, ws: Workspace):
     if p.ddt_kind != DDT_RENORMALIZED:
         return
     ws.launcher.launch(kf.density_gradient_pass, [ws.keys, ws.cell_start, ws.cell_end, a.pos, ws.eos, a.kind, p,
-                                                  ws.grad_rho], block_dim=model.config.run.cuda_block_dim)
+                                                  ws.grad_rho])
 
 
 # ---------------------------------------------------------------- 2b. boundary pressure
@@ -157,7 +158,7 @@ def wall_pressure(model: Model, a: ParticleArrays, ws: Workspace):
     if not model.params.walls_extrapolated:
         return
     ws.launcher.launch(kf.wall_pressure_pass, [ws.keys, ws.cell_start, ws.cell_end, a.pos, a.kind, a.mass,
-                                               model.params, a.rho, ws.eos], block_dim=model.config.run.cuda_block_dim)
+                                               model.params, a.rho, ws.eos])
 
 
 # ---------------------------------------------------------------- 3. forces (continuity, momentum, diffusion, shifting sums)
@@ -170,8 +171,7 @@ def forces(model: Model, a: ParticleArrays, ws: Workspace, with_shift_terms: boo
     kernel = kf.FORCE_PASSES[(with_shift_terms, reduce_dt, with_gradient)]
     ws.launcher.launch(kernel, [ws.keys, ws.cell_start, ws.cell_end, a.pos, a.vel, ws.eos, a.kind, grad_in,
                                 model.params, ws.grad_rho, ws.drho_dt, ws.accel, ws.grad_c, ws.div_r,
-                                ws.red_acc, ws.red_visc, ws.red_vel], with_slots=True,
-                       block_dim=model.config.run.cuda_block_dim)
+                                ws.red_acc, ws.red_visc, ws.red_vel], with_slots=True)
 
 
 # ---------------------------------------------------------------- 4. time step

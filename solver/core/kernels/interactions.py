@@ -197,7 +197,8 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
     pass carries no registers or branches for sums it does not make."""
 
     def force_pass(first: int, slot_base: int, slot_count: int,
-                   keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32), cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
+                   keys: wp.array(dtype=wp.int32), cell_start: wp.array(dtype=wp.int32),
+                   cell_end: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec2d),
                    vel: wp.array(dtype=wp.vec2), eos: wp.array(dtype=wp.vec4),
                    kind: wp.array(dtype=wp.int32), grad_rho: wp.array(dtype=wp.vec2), p: SphParams,
                    grad_rho_out: wp.array(dtype=wp.vec2),

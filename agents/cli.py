@@ -1,8 +1,8 @@
 """The ``owsc`` command: the solver's commands and those that run policies through the env.
 
 ``owsc run | grid | bench | calibrate | config-table`` are the solver's (solver.cli, which knows nothing of the
-env); ``owsc evaluate | train | train-many | search | compare | sweep | plot-sweep`` are the agents' (agents.evaluate, .train, .search,
-.compare, .sweep, .plot_sweep). Only the chosen command's module is imported,
+env); ``owsc evaluate | train | train-many | search | compare | sweep | plot-sweep | conclusions`` are the agents'
+(agents.evaluate, .train, .search, .compare, .sweep, .plot_sweep, .conclusions). Only the chosen command's module is imported,
 so ``owsc run`` loads no Gymnasium.
 """
 
@@ -12,7 +12,8 @@ import sys
 
 AGENT_COMMANDS = {"evaluate": "agents.evaluate", "train": "agents.train", "train-many": "agents.train_many",
                   "search": "agents.search",
-                  "compare": "agents.compare", "sweep": "agents.sweep", "plot-sweep": "agents.plot_sweep"}
+                  "compare": "agents.compare", "sweep": "agents.sweep", "plot-sweep": "agents.plot_sweep",
+                  "conclusions": "agents.conclusions"}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -31,7 +32,8 @@ def main(argv: list[str] | None = None) -> int:
               "owsc search CONFIG --controller constant|switched ...: the best damping, one batched episode (owsc search -h)\n"
               "owsc compare CONFIG --policy SPEC ...: several policies on identical starts, gains and charts (owsc compare -h)\n"
               "owsc sweep GRID [--only PATTERN ...] ...: a case grid through the env, batched by layout, one table (owsc sweep -h)\n"
-              "owsc plot-sweep TABLE [--compare TABLE2] ...: the paper's figures from a sweep table (owsc plot-sweep -h)\n")
+              "owsc plot-sweep TABLE [--compare TABLE2] ...: the paper's figures from a sweep table (owsc plot-sweep -h)\n"
+              "owsc conclusions TABLE ...: the paper's conclusions tested one by one on a sweep table (owsc conclusions -h)\n")
     return solver_main(argv)
 
 

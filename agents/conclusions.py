@@ -1,0 +1,279 @@
+"""``owsc conclusions``: the paper's conclusions (Cui, Chen & Dai, sections 4.2 and 5) tested one by one
+on a table of ``owsc sweep``.
+
+    owsc conclusions TABLE [--out DIR]
+
+TABLE: ``results.parquet`` (or ``results.csv``) of owsc sweep (agents.plot_sweep.read_table checks it).
+Rows that diverged are left out and counted. Each claim below is a function of the healthy rows that
+returns a Verdict: whether it holds on this table (True / False, or None where the table lacks the rows
+it needs, with the reason), a sentence of evidence and the counts behind it. "Best" of a curve is its
+largest value over the table's dampings; a case pairs rows of equal shape, wave condition and damping.
+
+1. ``rectangular_best``: the rectangular flap absorbs the most (section 5, 1): per layout, spacing and
+   condition with two shapes or more, the shape of the best total power; holds where rectangular is
+   the best in more than half of them.
+2. ``single_cf_at_most_half``: a single flap's capture factor stays at or below 0.5, the limit of a
+   two-dimensional body that radiates to both sides: holds where no single row exceeds it.
+3. ``dual_beats_single``: the dual total exceeds the single power in most cases (section 5, 2).
+4. ``dual_below_two_singles``: the dual total is below twice the single power, two isolated flaps
+   (section 5): holds where it is in every case.
+5. ``one_wavelength_worst``: one wavelength is the worst spacing (section 5, 3): per shape, condition
+   and damping with spacing 1 L and another, the spacing of the least dual total; holds where it is
+   1 L in more than half.
+6. ``cf_falls_with_depth``: the capture factor falls as the water deepens (section 5, 4): per layout,
+   spacing and shape over conditions of two depths or more, the best capture factor averaged per
+   depth; holds where it falls from each depth to the next in more than half the curves.
+7. ``optimum_damping_when_deeper``: with water deeper than the flap's top, the capture factor has an
+   optimum damping (section 5, 4): holds where more than half of those curves of three dampings or
+   more peak inside the damping range, not at its ends (the fraction for the other curves is given
+   beside it).
+8. ``flap_one_beats_flap_two``: the flap nearer the paddle absorbs more (section 4.2): holds where
+   power_0 > power_1 in more than half the dual rows.
+
+Depths and the flap's top (``flaps.hinge_height_m + flaps.length_m``) come from each condition's
+config, found as plot-sweep finds it (agents.plot_sweep.config_for). Writes ``conclusions.json`` and
+``conclusions.md`` (claim, verdict, evidence) into DIR (default: TABLE's folder), each whole. Exit codes:
+0 done (whatever the verdicts); 2 bad input (``owsc conclusions: error: ...``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from .plot_sweep import _by, _spacing, config_for, healthy, read_table
+
+SINGLE_CF_LIMIT = 0.5  # a 2D body radiating symmetrically absorbs at most half the incident flux
+ONE_WAVELENGTH = 1.0
+
+
+@dataclass
+class Verdict:
+    claim: str
+    paper: str
+    holds: bool | None
+    evidence: str
+    counts: dict = field(default_factory=dict)
+
+
+def _best(rows: list[dict], key: str) -> float:
+    return max(r[key] for r in rows)
+
+
+def _most(k: int, n: int) -> bool:
+    return 2 * k > n
+
+
+def _single_and_dual(rows):
+    return [r for r in rows if r["flaps"] == 1], [r for r in rows if r["flaps"] == 2]
+
+
+def rectangular_best(rows, scene=None) -> Verdict:
+    paper = "The rectangular flap absorbs the most wave energy (section 5, 1)."
+    winners = {}
+    for key, group in _by(rows, "flaps", "spacing_wavelengths", "wave_condition").items():
+        by_shape = _by(group, "shape")
+        if len(by_shape) >= 2:
+            winners[key] = max(by_shape, key=lambda s: _best(by_shape[s], "power_total_w"))[0]
+    if not winners:
+        return Verdict("rectangular_best", paper, None, "no layout and condition with two shapes or more")
+    tally = {s: list(winners.values()).count(s) for s in sorted(set(winners.values()))}
+    k, n = tally.get("rectangular", 0), len(winners)
+    others = ", ".join(f"{s} {c}" for s, c in tally.items() if s != "rectangular") or "none"
+    return Verdict("rectangular_best", paper, _most(k, n),
+                   f"rectangular has the best total power in {k} of {n} layout-condition groups (others: {others})",
+                   {"groups": n, "best_shape_counts": tally})
+
+
+def single_cf_at_most_half(rows, scene=None) -> Verdict:
+    paper = "A single flap captures at most half the incident wave energy (CF <= 0.5)."
+    single, _ = _single_and_dual(rows)
+    if not single:
+        return Verdict("single_cf_at_most_half", paper, None, "no single-flap rows")
+    top = max(single, key=lambda r: r["capture_factor_total"])
+    above = sum(r["capture_factor_total"] > SINGLE_CF_LIMIT for r in single)
+    return Verdict("single_cf_at_most_half", paper, above == 0,
+                   f"largest single CF {top['capture_factor_total']:.3f} ({top['case']}); {above} of {len(single)} "
+                   f"rows above {SINGLE_CF_LIMIT}", {"rows": len(single), "above": above,
+                                                     "max_cf": top["capture_factor_total"], "max_case": top["case"]})
+
+
+def _pairs(rows):
+    """(dual row, its single row) of equal shape, condition and damping."""
+    single, dual = _single_and_dual(rows)
+    alone = {(r["shape"], r["wave_condition"], r["damping"]): r for r in single}
+    return [(d, alone[k]) for d in dual if (k := (d["shape"], d["wave_condition"], d["damping"])) in alone]
+
+
+def dual_beats_single(rows, scene=None) -> Verdict:
+    paper = "In most cases two flaps absorb more in total than one (section 5, 2)."
+    pairs = _pairs(rows)
+    if not pairs:
+        return Verdict("dual_beats_single", paper, None, "no dual row with a single row of its shape, condition and damping")
+    k = sum(d["power_total_w"] > s["power_total_w"] for d, s in pairs)
+    return Verdict("dual_beats_single", paper, _most(k, len(pairs)),
+                   f"dual total above the single power in {k} of {len(pairs)} cases", {"cases": len(pairs), "above": k})
+
+
+def dual_below_two_singles(rows, scene=None) -> Verdict:
+    paper = "Two flaps absorb less than two isolated flaps would (section 5)."
+    pairs = _pairs(rows)
+    if not pairs:
+        return Verdict("dual_below_two_singles", paper, None, "no dual row with a single row of its shape, condition and damping")
+    k = sum(d["power_total_w"] < 2 * s["power_total_w"] for d, s in pairs)
+    ratio = max(d["power_total_w"] / (2 * s["power_total_w"]) for d, s in pairs if s["power_total_w"] > 0)
+    return Verdict("dual_below_two_singles", paper, k == len(pairs),
+                   f"dual total below twice the single power in {k} of {len(pairs)} cases; largest ratio "
+                   f"dual / (2 x single) {ratio:.3f}", {"cases": len(pairs), "below": k, "max_ratio": ratio})
+
+
+def one_wavelength_worst(rows, scene=None) -> Verdict:
+    paper = "A spacing of one wavelength is the worst: the flaps move in phase (section 5, 3)."
+    _, dual = _single_and_dual(rows)
+    worst = {}
+    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
+        spacings = {r["spacing_wavelengths"]: r["power_total_w"] for r in group if r["spacing_wavelengths"] is not None}
+        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
+            worst[key] = min(spacings, key=spacings.get)
+    if not worst:
+        return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
+    tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
+    k = list(worst.values()).count(ONE_WAVELENGTH)
+    return Verdict("one_wavelength_worst", paper, _most(k, len(worst)),
+                   f"1 L gives the least dual total in {k} of {len(worst)} cases ("
+                   + ", ".join(f"{s}: {c}" for s, c in tally.items()) + ")", {"cases": len(worst), "worst_counts": tally})
+
+
+def cf_falls_with_depth(rows, scene) -> Verdict:
+    paper = "The capture factor falls as the water deepens (section 5, 4)."
+    falls, curves, lacking = 0, 0, set()
+    for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape").items():
+        by_depth: dict[float, list[float]] = {}
+        for wc, g in _by(group, "wave_condition").items():
+            s = scene(wc[0])
+            if s is None:
+                lacking.add(wc[0])
+                continue
+            by_depth.setdefault(s[0], []).append(_best(g, "capture_factor_total"))
+        if len(by_depth) >= 2:
+            means = [sum(v) / len(v) for _, v in sorted(by_depth.items())]
+            curves += 1
+            falls += all(b < a for a, b in zip(means, means[1:]))
+    note = f" (no config for {', '.join(sorted(lacking))})" if lacking else ""
+    if not curves:
+        return Verdict("cf_falls_with_depth", paper, None, f"no layout and shape at two depths or more{note}")
+    return Verdict("cf_falls_with_depth", paper, _most(falls, curves),
+                   f"the best CF, averaged per depth, falls with every deepening in {falls} of {curves} "
+                   f"layout-shape curves{note}", {"curves": curves, "falling": falls})
+
+
+def optimum_damping_when_deeper(rows, scene) -> Verdict:
+    paper = "With water deeper than the flap there is an optimum PTO damping (section 5, 4)."
+    inside = {True: [0, 0], False: [0, 0]}  # submerged flap? -> [curves peaking inside, curves]
+    for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
+        s = scene(key[3])
+        dampings = sorted({r["damping"] for r in group})
+        if s is None or len(dampings) < 3:
+            continue
+        peak = max(group, key=lambda r: r["capture_factor_total"])["damping"]
+        tally = inside[s[0] > s[1]]
+        tally[0] += dampings[0] < peak < dampings[-1]
+        tally[1] += 1
+    (k, n), (k_other, n_other) = inside[True], inside[False]
+    other = f"; flaps reaching the surface: {k_other} of {n_other}" if n_other else ""
+    if not n:
+        return Verdict("optimum_damping_when_deeper", paper, None,
+                       f"no curve of three dampings or more with water deeper than the flap{other}",
+                       {"curves_other": n_other, "inside_other": k_other})
+    return Verdict("optimum_damping_when_deeper", paper, _most(k, n),
+                   f"with water deeper than the flap, {k} of {n} CF curves peak inside the damping range{other}",
+                   {"curves": n, "inside": k, "curves_other": n_other, "inside_other": k_other})
+
+
+def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
+    paper = "Flap I, nearer the wavemaker, absorbs more than flap II (section 4.2)."
+    _, dual = _single_and_dual(rows)
+    if not dual:
+        return Verdict("flap_one_beats_flap_two", paper, None, "no dual rows")
+    k = sum(r["power_0_w"] > r["power_1_w"] for r in dual)
+    by_spacing = {_spacing(s[0]): sum(r["power_0_w"] > r["power_1_w"] for r in g) / len(g)
+                  for s, g in _by(dual, "spacing_wavelengths").items()}
+    return Verdict("flap_one_beats_flap_two", paper, _most(k, len(dual)),
+                   f"flap I absorbs more in {k} of {len(dual)} dual rows (" +
+                   ", ".join(f"{s}: {100 * f:.0f} %" for s, f in by_spacing.items()) + ")",
+                   {"rows": len(dual), "flap_one_more": k, "fraction_by_spacing": by_spacing})
+
+
+CLAIMS = (rectangular_best, single_cf_at_most_half, dual_beats_single, dual_below_two_singles,
+          one_wavelength_worst, cf_falls_with_depth, optimum_damping_when_deeper, flap_one_beats_flap_two)
+
+
+def scene_source(table: Path):
+    """scene(wave_condition) -> (water depth, flap top above the bed) in m from the condition's config, or None."""
+    from solver.config import load_config
+
+    cache: dict = {}
+
+    def scene(wc: str):
+        if wc not in cache:
+            path = config_for(wc, table)
+            try:
+                cfg = load_config(str(path), ["flaps.count=1"]) if path else None
+            except (ValueError, OSError):  # solver.ConfigError is a ValueError
+                cfg = None
+            cache[wc] = cfg and (cfg.tank.water_depth_m, cfg.flaps.hinge_height_m + cfg.flaps.length_m)
+        return cache[wc]
+
+    return scene
+
+
+def verdicts(rows: list[dict], scene) -> list[Verdict]:
+    """Every claim of CLAIMS on the healthy ``rows``; ``scene`` as scene_source's."""
+    return [claim(rows, scene) for claim in CLAIMS]
+
+
+def markdown(results: list[Verdict], table: Path, rows: int, diverged: int) -> str:
+    word = {True: "holds", False: "does not hold", None: "not testable"}
+    lines = [f"# The paper's conclusions on `{table}`", "",
+             f"{rows} rows, {diverged} diverged (left out). Written by `owsc conclusions` (agents/conclusions.py).", "",
+             "| # | claim | the paper | this table | evidence |", "|---:|---|---|---|---|"]
+    lines += [f"| {i} | `{v.claim}` | {v.paper} | **{word[v.holds]}** | {v.evidence} |" for i, v in enumerate(results, 1)]
+    return "\n".join(lines) + "\n"
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="owsc conclusions", description=__doc__.split("\n\n")[0])
+    p.add_argument("table", metavar="TABLE", help="results.parquet (or results.csv) of owsc sweep")
+    p.add_argument("--out", default=None, metavar="DIR", help="folder of conclusions.md/.json (default: TABLE's folder)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(sys.argv[1:] if argv is None else list(argv))
+    table = Path(args.table)
+    try:
+        rows = read_table(table)
+    except ValueError as e:
+        parser.error(str(e))
+    out = Path(args.out) if args.out else table.parent
+    if out.exists() and not out.is_dir():
+        parser.error(f"argument --out: {out} is a file; give a folder")
+    from solver.running import output
+
+    ok = healthy(rows)
+    results = verdicts(ok, scene_source(table))
+    text = markdown(results, table, len(rows), len(rows) - len(ok))
+    out.mkdir(parents=True, exist_ok=True)
+    output.write_text(out / "conclusions.md", text)
+    output.write_json(out / "conclusions.json", {"table": str(table), "rows": len(rows), "diverged": len(rows) - len(ok),
+                                                 "verdicts": [asdict(v) for v in results]})
+    print(text, end="")
+    print(f"wrote {out / 'conclusions.md'} and conclusions.json")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

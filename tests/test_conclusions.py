@@ -1,0 +1,103 @@
+"""owsc conclusions (agents/conclusions.py): each of the paper's claims on synthetic sweep tables built to
+make it hold and to make it fail; claims a table lacks the rows for are "not testable"; the command's
+files and bad input (CPU, no simulation)."""
+
+import json
+
+import pytest
+
+from agents import cli, conclusions
+from test_plot_sweep import row, write
+
+# wc1: 0.358 m of water (the flap of 0.445 m pierces the surface); wc5: 0.538 m (the flap is submerged)
+DEPTH = {"wc1": 0.358, "wc4": 0.448, "wc5": 0.538}
+FLAP_TOP_M = 0.445
+
+
+def scene(wc):
+    return (DEPTH[wc], FLAP_TOP_M) if wc in DEPTH else None
+
+
+def holds(claim, rows):
+    return getattr(conclusions, claim)(rows, scene).holds
+
+
+def grid(power, shapes=("rectangular", "diamond"), wcs=("wc1", "wc5"), dampings=(10.0, 40.0, 100.0),
+         spacings=(0.68, 1.0, 1.35)):
+    """Single and dual rows with power(shape, wc, damping, spacing or None) -> per-flap powers (W/m)."""
+    rows = []
+    for wc in wcs:
+        for shape in shapes:
+            for nu in dampings:
+                rows.append(row(f"s_{wc}_{shape}_{nu:g}", power(shape, wc, nu, None), shape, wc, nu))
+                rows += [row(f"d_{wc}_{shape}_{nu:g}_{s:g}", power(shape, wc, nu, s), shape, wc, nu, s) for s in spacings]
+    return rows
+
+
+def paper_like(shape, wc, nu, spacing):
+    """Every claim true: rectangular best, CF <= 0.5 (flux 2 W/m), dual above one flap but below two,
+    1 L worst, less power in deeper water, a peak in damping only where the flap is submerged, flap I ahead."""
+    p = (0.8 if shape == "rectangular" else 0.6) * (1.0 if wc == "wc1" else 0.7)
+    p *= (1 - (nu - 40.0) ** 2 / 1e4) if wc == "wc5" else nu / 100
+    if spacing is None:
+        return [p]
+    gain = 1.2 if spacing == 1.0 else 1.6
+    return [0.55 * gain * p, 0.45 * gain * p]
+
+
+def contrary(shape, wc, nu, spacing):
+    """Every claim false: diamond best, CF above 0.5, dual below one flap or above two, 1 L best, more power
+    in deeper water, no peak inside the dampings where the flap is submerged, flap II ahead."""
+    p = (1.2 if shape == "diamond" else 1.1) * (1.0 if wc == "wc1" else 1.3) * nu / 100
+    if spacing is None:
+        return [p]
+    gain = 2.5 if spacing == 1.0 else 0.9
+    return [0.4 * gain * p, 0.6 * gain * p]
+
+
+CLAIMS = [c.__name__ for c in conclusions.CLAIMS]
+
+
+@pytest.mark.parametrize("claim", CLAIMS)
+def test_each_claim_holds_on_a_paper_like_table_and_fails_on_a_contrary_one(claim):
+    assert holds(claim, grid(paper_like)) is True
+    assert holds(claim, grid(contrary)) is False
+
+
+def test_claims_without_their_rows_are_not_testable():
+    single_only = [r for r in grid(paper_like, shapes=("rectangular",), wcs=("wc1",), dampings=(10.0, 40.0))
+                   if r["flaps"] == 1]
+    v = {x.claim: x for x in conclusions.verdicts(single_only, scene)}
+    untestable = {c for c, x in v.items() if x.holds is None}
+    assert untestable == {"rectangular_best", "dual_beats_single", "dual_below_two_singles", "one_wavelength_worst",
+                          "cf_falls_with_depth", "optimum_damping_when_deeper", "flap_one_beats_flap_two"}
+    assert v["single_cf_at_most_half"].holds is True
+    assert "no single-flap rows" in conclusions.single_cf_at_most_half([], scene).evidence
+
+
+def test_depth_claims_name_a_condition_without_a_config():
+    rows = grid(paper_like, wcs=("wc1", "wc9"))
+    v = conclusions.cf_falls_with_depth(rows, scene)
+    assert v.holds is None and "wc9" in v.evidence
+
+
+def test_the_command_writes_the_table_of_verdicts(tmp_path, capsys):
+    table = write(tmp_path / "sweep", grid(paper_like) + [row("bad", [0.0], damping=200.0, diverged=True)])
+    assert cli.main(["conclusions", str(table)]) == 0
+    out = json.loads((tmp_path / "sweep" / "conclusions.json").read_text())
+    assert out["rows"] == 49 and out["diverged"] == 1
+    assert [v["holds"] for v in out["verdicts"]] == [True] * len(CLAIMS)  # wc1 / wc5 from configs/paper
+    md = (tmp_path / "sweep" / "conclusions.md").read_text()
+    assert md.count("**holds**") == len(CLAIMS) and "49 rows, 1 diverged" in md
+    assert "rectangular has the best total power in 8 of 8" in capsys.readouterr().out
+
+
+def test_bad_input_exits_2_naming_the_fault(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["conclusions", str(tmp_path / "missing.parquet")])
+    assert e.value.code == 2 and "no such file" in capsys.readouterr().err
+    table = write(tmp_path / "sweep", grid(paper_like))
+    (tmp_path / "file").write_text("")
+    with pytest.raises(SystemExit) as e:
+        cli.main(["conclusions", str(table), "--out", str(tmp_path / "file")])
+    assert e.value.code == 2 and "is a file" in capsys.readouterr().err

@@ -105,3 +105,17 @@ def test_surface_band_left_unshifted_halves_the_loss(tmp_path):
     assert not s["diverged"] and s["crossings"] >= 11
     assert abs(s["period_error"]) < 0.01
     assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.055
+
+
+def test_wider_kernel_meets_the_period_target(tmp_path):
+    """With the band below the surface unshifted and extrapolated walls, what is left of the period error
+    is the kernel's reach: at d/dp 20 (a = 16 mm, six periods) sph.coef_h = 1.6 (h = 2.26 dp, default 1.3)
+    gives +0.07 % and a loss of 2.1 % a period, against -0.72 % and 3.5 % with 1.3 (benchmarks/RESULTS.md,
+    "Standing wave (issue 23), session 22"). Issue 23's period target is 0.5 %; the loss bound sits halfway
+    between the two measured losses."""
+    cfg = load_config(CONFIG, ["sph.boundary_density=extrapolated", "standing_wave.amplitude_m=0.016",
+                               "sph.shifting.free_surface_threshold=1.9", "sph.coef_h=1.6", "run.duration_s=5.2"])
+    s = run_case(cfg, tmp_path / "wide_kernel", device="cpu")
+    assert not s["diverged"] and s["crossings"] >= 11
+    assert abs(s["period_error"]) < 0.005
+    assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.028

@@ -52,7 +52,10 @@ class ShiftingConfig:
 @dataclass
 class SphConfig:
     dp: float = spec(0.01, "m", "initial particle spacing", gt=0)
-    coef_h: float = spec(1.3, "-", "smoothing length h = coef_h * sqrt(2) * dp (1.2 lets a square lattice rearrange in still water)", ge=0.8, le=2.0)
+    coef_h: float = spec(1.3, "-", "smoothing length h = coef_h * sqrt(2) * dp (1.2 lets a square lattice rearrange in "
+                         "still water; 1.6, with extrapolated walls and shifting threshold 1.9, puts the standing wave's "
+                         "period within 0.12 % of theory, an option until checked on the converged flap case: "
+                         "benchmarks/RESULTS.md)", ge=0.8, le=2.0)
     coef_sound: float = spec(10.0, "-", "c0 = coef_sound * sqrt(g * water_depth_m)", gt=0)
     rho0_kg_m3: float = spec(RHO0_KG_M3, "kg/m^3", "reference density", gt=0)
     gravity_m_s2: float = spec(GRAVITY_M_S2, "m/s^2", "gravitational acceleration (acts along -z)", ge=0)

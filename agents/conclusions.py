@@ -95,7 +95,7 @@ def single_cf_at_most_half(rows, scene=None) -> Verdict:
     top = max(single, key=lambda r: r["capture_factor_total"])
     above = sum(r["capture_factor_total"] > SINGLE_CF_LIMIT for r in single)
     return Verdict("single_cf_at_most_half", paper, above == 0,
-                   f"largest single CF {top['capture_factor_total']:.3f} ({top['case']}); {above} of {len(single)} "
+                   f"largest single CF {top['capture_factor_total']:.3g} ({top['case']}); {above} of {len(single)} "
                    f"rows above {SINGLE_CF_LIMIT}", {"rows": len(single), "above": above,
                                                      "max_cf": top["capture_factor_total"], "max_case": top["case"]})
 

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from agents import cli, conclusions
-from test_plot_sweep import row, write
+from helpers import sweep_row as row, write_sweep_table as write
 
 # wc1: 0.358 m of water (the flap of 0.445 m pierces the surface); wc5: 0.538 m (the flap is submerged)
 DEPTH = {"wc1": 0.358, "wc4": 0.448, "wc5": 0.538}

@@ -10,25 +10,8 @@ import pytest
 
 pytest.importorskip("matplotlib", reason="the figures need matplotlib: pip install -e '.[plots]'")
 
-from agents import cli, plot_sweep, sweep
-
-FLUX = 2.0
-SCHEMA = sweep.schema(2)
-
-
-def row(case, powers, shape="rectangular", wc="wc4", damping=10.0, spacing=None, dp=0.01, wall=10.0,
-        diverged=False):
-    """One row of owsc sweep's table: every column of its schema, ``powers`` per flap (W/m)."""
-    r = dict.fromkeys(SCHEMA.names)
-    r.update(case=case, layout="single" if len(powers) == 1 else "dual", shape=shape, wave_condition=wc,
-             flaps=len(powers), spacing_wavelengths=spacing, damping=damping, window_start_s=11.54,
-             window_end_s=20.54, incident_energy_flux_w_m=FLUX, dp_m=dp, particles_per_tank=1000, tanks_in_batch=6,
-             wall_time_per_tank_s=wall, device="cpu (CPU)", diverged=diverged, divergence="density" if diverged else None)
-    if not diverged:
-        r.update(power_total_w=sum(powers), capture_factor_total=sum(powers) / FLUX)
-        for f, p in enumerate(powers):
-            r.update({f"power_{f}_w": p, f"capture_factor_{f}": p / FLUX, f"angle_amplitude_{f}_rad": 0.1})
-    return r
+from agents import cli, plot_sweep
+from helpers import sweep_row as row, write_sweep_table as write
 
 
 def paper_rows(dual=True):
@@ -43,11 +26,6 @@ def paper_rows(dual=True):
                     rows.append(row(f"dual_{wc}_{shape}_{nu:g}_{s:g}", [1.1 * p, 0.8 * p], shape, wc, nu, s))
     rows.append(row("single_wc4_rectangular_200", [0.0], damping=200.0, diverged=True))
     return rows
-
-
-def write(folder, rows):
-    sweep.write_table(folder, rows, SCHEMA)
-    return folder / "results.parquet"
 
 
 def figures_json(folder):

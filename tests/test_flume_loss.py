@@ -1,0 +1,38 @@
+"""The progressive wave's height loss along the flume at two resolutions (issue 23, item 1), CPU.
+
+configs/validation/progressive_wave.yaml: the coarse scene of tests/test_waves_run.py at the paper
+configs' alpha 0.003, run 2 s longer so that the profile gauges up to the damping zone see two periods
+after their wave's arrival. About 6 minutes of one core, the suite's longest test.
+"""
+
+import math
+from pathlib import Path
+
+from solver.config import load_config
+from solver.running.runner import run_case
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _flume(tmp_path, name, dp):
+    return run_case(load_config(str(ROOT / "configs/validation/progressive_wave.yaml"), [f"sph.dp={dp}"]), tmp_path / name)
+
+
+def test_progressive_wave_loss_falls_with_resolution(tmp_path):
+    """The incident wave's height loss per wavelength along the flume (profile gauges L/2 to 1.75 L, the
+    reflected wave separated out), against inviscid linear theory's zero, at H/dp 2 and 3 (dp 0.02 and
+    0.0133 m; configs/validation/progressive_wave.yaml, alpha 0.003; about 90 and 280 s on one core).
+    The artificial viscosity alone (nu = alpha h c0 / 8, amplitude decay 2 nu k^2 / c_g in x) accounts
+    for 2.3 % and 1.5 % a wavelength. Measured when this test was written (surface / volume gauge):
+    15.6 / 15.2 % at H/dp 2, 7.6 / 7.0 % at H/dp 3 (benchmarks/RESULTS.md, "The progressive wave's loss
+    at H/dp 2 and 3"). The bounds: the coarse loss below 20 %, the finer at most 0.7 of it (measured
+    0.49 / 0.46)."""
+    coarse, fine = _flume(tmp_path, "coarse", 0.02), _flume(tmp_path, "fine", 0.02 / 1.5)
+    for s in (coarse, fine):
+        assert not s["diverged"]
+        assert s["profile"]["height_loss_span_m"][1] > 1.7 * s["wave_scene"]["wavelength_m"]
+    for key in ("height_loss_per_wavelength", "height_loss_per_wavelength_volume"):
+        loss = [s["profile"][key] for s in (coarse, fine)]
+        assert all(math.isfinite(v) and v > 0 for v in loss), loss
+        assert loss[0] < 0.20, loss
+        assert loss[1] < 0.7 * loss[0], loss

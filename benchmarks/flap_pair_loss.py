@@ -18,6 +18,9 @@ def main(argv=None):
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 2:
         raise SystemExit(__doc__)
+    for a in args:
+        if not (Path(a) / "summary.json").is_file():
+            raise SystemExit(f"flap_pair_loss: {a} has no summary.json (not a finished owsc run folder)")
     dual, flume = (json.loads((Path(a) / "summary.json").read_text()) for a in args)
     r = pair_loss(dual, flume)
     p1, p2 = r["power_w"]

@@ -10,18 +10,22 @@ between +3.7 and +5.9 % under changes that leave a resolved run alone (CFL 0.20 
 gradient of the step or of the step before), hence its 8 % bound.
 """
 
+from pathlib import Path
+
 import pytest
 
 from solver.config import load_config
 from solver.running.runner import run_case
 
-CFG = ["case=waves", "tank.water_depth_m=0.2", "waves.height_m=0.04", "waves.period_s=0.8", "waves.order=1",
-       "waves.paddle=flap", "waves.structure_distance_wavelengths=1.0", "sph.dp=0.02", "run.duration_s=6.5",
-       "run.output_interval_s=0.04", "run.progress=false"]
+ROOT = Path(__file__).resolve().parents[1]
+
+# configs/validation/progressive_wave.yaml (tests/test_flume_loss.py) at the default alpha 0.01, 2 s shorter.
+SCENE = "configs/validation/progressive_wave.yaml"
+OVERRIDES = ["sph.alpha_visc=0.01", "run.duration_s=6.5"]
 
 
 def test_coarse_flap_waves(tmp_path):
-    s = run_case(load_config(None, CFG), tmp_path)
+    s = run_case(load_config(str(ROOT / SCENE), OVERRIDES), tmp_path)
     assert not s["diverged"]
     sc = s["wave_scene"]
     assert sc["tank_length_m"] == pytest.approx(3.5 * sc["wavelength_m"])  # 1 L + 1 L + 1.5 L damping

@@ -24,11 +24,11 @@ def pair_loss(dual: dict, flume: dict) -> dict:
     p1, p2 = dual["mean_power_w"]
     out = {"flaps_x_m": x_flaps, "power_w": [p1, p2], "power_ratio_II_over_I": p2 / p1}
     # Both gauges of the flume: the surface crossing and the column's volume (solver.flume.gauges).
-    for gauge, key in (("surface", "height_m"), ("volume", "height_volume_m")):
-        h1, h2 = (float(np.interp(x, xs, prof[key])) for x in x_flaps)
+    for gauge, suffix in (("surface", ""), ("volume", "_volume")):
+        h1, h2 = (float(np.interp(x, xs, prof[f"height{suffix}_m"])) for x in x_flaps)
         ratio = (h2 / h1) ** 2
+        undiminished = p2 / ratio
         out[gauge] = {"height_at_flaps_m": [h1, h2], "power_ratio_II_over_I": ratio,
-                      "power_II_undiminished_w": p2 / ratio, "flap_I_better": p1 > p2 / ratio,
-                      "loss_per_wavelength": prof.get("height_loss_per_wavelength" if gauge == "surface"
-                                                      else "height_loss_per_wavelength_volume")}
+                      "power_II_undiminished_w": undiminished, "flap_I_better": p1 > undiminished,
+                      "loss_per_wavelength": prof.get(f"height_loss_per_wavelength{suffix}")}
     return out

@@ -2,7 +2,8 @@
 phase and differ only in their controller see the same waves (agents.search, agents.compare).
 
 The episode runs through ``venv.step`` (the path an agent takes); the angle and rate recorded are the
-observation's, in rad and rad/s (owsc_env.observation's scales).
+observation's, in rad and rad/s (owsc_env.observation's scales). With a checkpoint
+(agents.rollout_checkpoint) a killed episode resumes where it was.
 """
 
 from __future__ import annotations
@@ -43,40 +44,86 @@ def per_tank(infos: dict, key: str, n: int) -> np.ndarray:
     return values
 
 
-def run_batch(venv, policy, phases) -> BatchEpisode:
+@dataclass
+class Records:
+    """A batched episode so far: one entry per sample (sample 0 = the warm start), each (tanks, flaps)."""
+
+    energy_j: list
+    damping: list
+    angle_rad: list
+    rate_rad_s: list
+    diverged: np.ndarray  # (tanks,) bool
+    divergence: list[str]
+
+    @property
+    def steps(self) -> int:
+        """Control intervals recorded."""
+        return len(self.energy_j) - 1
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        keys = ("energy_j", "damping", "angle_rad", "rate_rad_s")
+        return {**{k: np.array(getattr(self, k)) for k in keys}, "diverged": self.diverged.copy(),
+                "divergence": np.array(self.divergence, dtype=str)}
+
+    @classmethod
+    def from_arrays(cls, a: dict) -> "Records":
+        return cls(list(a["energy_j"]), list(a["damping"]), list(a["angle_rad"]), list(a["rate_rad_s"]),
+                   np.array(a["diverged"], bool), [str(t) for t in a["divergence"]])
+
+
+def stateless(policy) -> bool:
+    """Whether ``policy`` keeps no state between calls (what a checkpoint can resume)."""
+    from .policies import TankGroups
+
+    if isinstance(policy, TankGroups):
+        return all(stateless(p) for p, _ in policy.groups)
+    return not hasattr(policy, "reset")
+
+
+def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
     """Tank i from warm phase ``phases[i]`` for one episode, actions from ``policy(obs (tanks, size))``.
 
     A tank that diverges is autoreset by the env and goes on from another start: from then on its
-    energy stays where it was and it is flagged in ``diverged``."""
+    energy stays where it was and it is flagged in ``diverged``.
+
+    ``checkpoint`` (agents.rollout_checkpoint.RolloutCheckpoint): the episode resumes from it where it
+    holds this batch, and is saved to it as it goes (``policy`` must then be stateless)."""
     tanks = venv.unwrapped.tanks
     lay, n = tanks.obs_layout, venv.num_envs
     names = lay.names
     ia = [names.index(f"angle_{f}") for f in range(lay.n_flaps)]
     ir = [names.index(f"rate_{f}") for f in range(lay.n_flaps)]
-    obs = reset_to_phases(venv, phases)
-    if hasattr(policy, "reset"):
-        policy.reset()
-    energy = [np.zeros((n, lay.n_flaps))]
-    damping = [tanks.damping_map.to_damping(obs[:, [names.index(f"damping_action_{f}") for f in range(lay.n_flaps)]])]
-    angle, rate = [obs[:, ia] * lay.angle_scale_rad], [obs[:, ir] * lay.rate_scale_rad_s]
-    diverged, divergence = np.zeros(n, bool), [""] * n
-    for _ in range(tanks.max_steps):
+    if checkpoint is not None and not stateless(policy):
+        raise ValueError("a checkpointed episode needs a stateless policy (one without reset())")
+    rec = checkpoint.load(venv) if checkpoint is not None else None
+    if rec is not None:
+        obs = tanks.obs.copy()  # the observations the saved interval ended on
+    else:
+        obs = reset_to_phases(venv, phases)
+        if hasattr(policy, "reset"):
+            policy.reset()
+        damping = tanks.damping_map.to_damping(obs[:, [names.index(f"damping_action_{f}") for f in range(lay.n_flaps)]])
+        rec = Records([np.zeros((n, lay.n_flaps))], [damping], [obs[:, ia] * lay.angle_scale_rad],
+                      [obs[:, ir] * lay.rate_scale_rad_s], np.zeros(n, bool), [""] * n)
+    for k in range(rec.steps, tanks.max_steps):
         obs, _, _, truncated, infos = venv.step(policy(obs))
         seen = obs.copy()
         if truncated.any():
             seen[truncated] = np.stack([infos["final_obs"][i] for i in np.nonzero(truncated)[0]])
-        de = np.where(diverged[:, None], 0.0, per_tank(infos, "energy_j", n))
-        newly = per_tank(infos, "diverged", n) & ~diverged
+        de = np.where(rec.diverged[:, None], 0.0, per_tank(infos, "energy_j", n))
+        newly = per_tank(infos, "diverged", n) & ~rec.diverged
         for i in np.nonzero(newly)[0]:
-            divergence[i] = str(infos["final_info"]["divergence"][i])
-        diverged |= newly
-        energy.append(energy[-1] + de)
-        damping.append(per_tank(infos, "damping", n))
-        angle.append(seen[:, ia] * lay.angle_scale_rad)
-        rate.append(seen[:, ir] * lay.rate_scale_rad_s)
+            rec.divergence[i] = str(infos["final_info"]["divergence"][i])
+        rec.diverged |= newly
+        rec.energy_j.append(rec.energy_j[-1] + de)
+        rec.damping.append(per_tank(infos, "damping", n))
+        rec.angle_rad.append(seen[:, ia] * lay.angle_scale_rad)
+        rec.rate_rad_s.append(seen[:, ir] * lay.rate_scale_rad_s)
+        if checkpoint is not None:
+            checkpoint.after_step(venv, rec, last=k + 1 == tanks.max_steps)
     t = np.arange(tanks.max_steps + 1) * tanks.control_interval_s  # the solver lands on each interval's end
-    return BatchEpisode(t, np.array(energy), np.array(damping), np.array(angle), np.array(rate),
-                        diverged, divergence)
+    return BatchEpisode(t, np.array(rec.energy_j), np.array(rec.damping), np.array(rec.angle_rad),
+                        np.array(rec.rate_rad_s), rec.diverged, rec.divergence)
 
 
 def window_power(ep: BatchEpisode, period_s: float) -> tuple[np.ndarray, list[float]]:

@@ -76,14 +76,15 @@ class Scores:
     episode: object  # rollout.BatchEpisode, tanks ordered candidate-major (tank = c * phases + p)
 
 
-def run_candidates(venv, candidates: list[Candidate], phases) -> Scores:
-    """One batched episode: tank c * len(phases) + p runs candidate c from warm phase phases[p]."""
+def run_candidates(venv, candidates: list[Candidate], phases, checkpoint=None) -> Scores:
+    """One batched episode: tank c * len(phases) + p runs candidate c from warm phase phases[p]
+    (resumed from and saved to ``checkpoint``, agents.rollout.run_batch's)."""
     from .policies import TankGroups
     from .rollout import run_batch, window_power
 
     phases = list(phases)
     groups = TankGroups([(c.make(venv), len(phases)) for c in candidates])
-    ep = run_batch(venv, groups, np.tile(phases, len(candidates)))
+    ep = run_batch(venv, groups, np.tile(phases, len(candidates)), checkpoint)
     power, window = window_power(ep, venv.unwrapped.tanks.scene.period_s)
     per_phase = power.sum(axis=1).reshape(len(candidates), len(phases))
     diverged = ep.diverged.reshape(len(candidates), len(phases)).any(axis=1)

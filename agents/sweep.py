@@ -3,7 +3,7 @@ as the tanks of one OWSCVectorEnv, into one table.
 
     owsc sweep GRID [--only PATTERN ...] [--out DIR] [--device cpu|cuda] [--max-tanks N] [--calibrate]
                [--backend local|ray] [--address ADDRESS] [--control-interval-s S] [--set K=V ...]
-               [--cache-dir DIR] [--no-progress]
+               [--checkpoint-every-s S] [--cache-dir DIR] [--no-progress]
 
 Cases: the runs of GRID (solver.running.grid.expand_grid), with ``--set`` on top of each; ``--only`` keeps
 the cases whose name matches any of the fnmatch patterns (a pattern matching nothing is an error). Cases
@@ -55,18 +55,29 @@ retried); the table is the same either way.
 
 Resumable: the table is rewritten whole (temporary file + rename) after each batch, so a killed sweep
 leaves the last complete table; run the same command again and the cases in the table are skipped. A
-DIR holding a sweep of another grid (another hash) is refused. Exit codes: 0 done, 1 a case diverged
-(its row says how), 2 bad input (``owsc sweep: error: ...`` naming the cause).
+DIR holding a sweep of another grid (another hash) is refused. Inside a batch (local backend), the
+episode is checkpointed every ``--checkpoint-every-s`` of wall time (default 120; 0: after every control
+interval) to ``DIR/batches/<batch>.npz`` (agents.rollout_checkpoint: the tanks' whole state and the records
+so far), and removed once the batch's rows are in the table: a rerun resumes a killed batch at its last
+checkpoint, with the rows an uninterrupted batch gives (bit for bit on the CPU) and its
+``wall_time_per_tank_s`` counting every process's time. SIGTERM or SIGINT (a ``timeout``, a batch
+scheduler) stops the sweep at the end of the control interval it is on, after a checkpoint (exit 128 +
+the signal's number; a second signal stops at once); the warm-up before a batch's first interval is not
+checkpointed but cached (owsc_env.warm_start). A checkpoint is used only by the batch it was written for:
+rerun with the same ``--max-tanks``. Exit codes: 0 done, 1 a case diverged (its row says how), 2 bad input
+(``owsc sweep: error: ...`` naming the cause), 128 + N stopped by signal N.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import fnmatch
 import hashlib
 import json
 import math
 import shlex
+import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -186,10 +197,16 @@ def read_rows(out: Path) -> list[dict]:
     return pq.read_table(out / TABLE).to_pylist() if (out / TABLE).is_file() else []
 
 
+def checkpoint_path(out: Path, names: list[str]) -> Path:
+    """The checkpoint file of the batch of cases ``names`` (in batch order) in the sweep folder ``out``."""
+    return out / "batches" / (hashlib.sha256(json.dumps(names).encode()).hexdigest()[:16] + ".npz")
+
+
 def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, device, cache_dir,
-              calibration=None) -> list[dict]:
+              calibration=None, checkpoint=None) -> list[dict]:
     """The rows of ``batch`` (cases of ``group``, one layout) as the tanks of one OWSCVectorEnv; with
-    ``calibration`` (solver.running.calibration.Calibration of the layout) its paddle scale."""
+    ``calibration`` (solver.running.calibration.Calibration of the layout) its paddle scale; with
+    ``checkpoint`` (agents.rollout_checkpoint.RolloutCheckpoint) resumed from and saved to it."""
     from solver.config import parse_override
     from solver.errors import SimulationDiverged
 
@@ -209,10 +226,10 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     wall0, venv, failure = time.perf_counter(), None, None
     try:
         venv, _ = env_args.make_vector_env(spec, len(batch), device, cache_dir)
-        scores = run_candidates(venv, [constant(c.damping) for c in batch], [0])
+        scores = run_candidates(venv, [constant(c.damping) for c in batch], [0], checkpoint)
     except SimulationDiverged as e:  # in the warm-up: every tank of the batch
         venv, failure = None, str(e)
-    wall = time.perf_counter() - wall0
+    wall = checkpoint.wall_time_s() if checkpoint is not None else time.perf_counter() - wall0
     sim = venv.sim if venv is not None else None
     rows = []
     for i, c in enumerate(batch):
@@ -244,10 +261,19 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     return rows
 
 
-def run_layout_batch(batch: list[Case], group: list[Case], settings: dict) -> list[dict]:
+def run_layout_batch(batch: list[Case], group: list[Case], settings: dict, stop=None) -> list[dict]:
     """The rows of one batch of a layout, its wave calibrated first where ``settings["calibrate"]``
     (cached, so only a layout's first batch pays): what one worker of the sweep does, locally or on Ray.
-    ``settings``: control_interval_s, device, cache_dir, calibrate."""
+    ``settings``: control_interval_s, device, cache_dir, calibrate, and for checkpoints inside the batch
+    ``out`` (the sweep folder; None: none) and ``checkpoint_every_s``; ``stop``
+    (solver.running.runner.StopSignals) ends the batch early at a checkpoint."""
+    from .rollout_checkpoint import RolloutCheckpoint
+
+    checkpoint = None
+    if settings.get("out") is not None:
+        names = [c.name for c in batch]
+        checkpoint = RolloutCheckpoint(checkpoint_path(Path(settings["out"]), names), json.dumps(names),
+                                       settings["checkpoint_every_s"], stop, resume_hint=settings.get("command"))
     calibration = None
     if settings["calibrate"]:
         from solver.running.calibration import CalibrationFailed, calibrate
@@ -262,7 +288,8 @@ def run_layout_batch(batch: list[Case], group: list[Case], settings: dict) -> li
             print(f"warning: {first.name}'s wave calibrated to {100 * calibration.error:+.1f} % of its target "
                   f"(not within 2 % after {len(calibration.iterations)} runs); its rows carry the best factor",
                   file=sys.stderr)
-    return run_batch(batch, group, settings["control_interval_s"], settings["device"], settings["cache_dir"], calibration)
+    return run_batch(batch, group, settings["control_interval_s"], settings["device"], settings["cache_dir"], calibration,
+                     checkpoint)
 
 
 def failed_row(case: Case, cause: str) -> dict:
@@ -290,6 +317,9 @@ def _parser() -> argparse.ArgumentParser:
                         "(solver.running.calibration; cached per wave, dp and tank)")
     add_backend_arguments(p, "local: the batches one after another here (default); ray: each batch a Ray task on one GPU "
                              "(--device cuda) or one CPU (pip install -e '.[ray]')")
+    p.add_argument("--checkpoint-every-s", type=float, default=120.0,
+                   help="local backend: checkpoint a running batch this often (s of wall time, default 120; 0: every "
+                        "control interval) so a killed sweep resumes it where it was")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
@@ -326,6 +356,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --max-tanks: must be >= 1, got {args.max_tanks}")
     if not (math.isfinite(args.control_interval_s) and args.control_interval_s > 0):
         parser.error(f"argument --control-interval-s: must be finite and > 0, got {args.control_interval_s}")
+    if not (math.isfinite(args.checkpoint_every_s) and args.checkpoint_every_s >= 0):
+        parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
     from solver.running.runner import check_scene
 
     try:
@@ -375,21 +407,44 @@ def main(argv: list[str] | None = None) -> int:
             for todo in [[c for c in g if c.name in chosen and c.name not in rows]] for k in range(0, len(todo), args.max_tanks)]
     settings = {"control_interval_s": args.control_interval_s, "device": args.device, "cache_dir": args.cache_dir,
                 "calibrate": args.calibrate}
-    if args.backend == "ray":
-        from .sweep_ray import run_on_ray
+    from solver.errors import RunStopped
+    from solver.running.runner import StopSignals
 
-        finished = run_on_ray(work, settings, args.address)
-    else:
-        finished = (run_layout_batch(batch, g, settings) for batch, g in work)
-    for batch_rows in finished:
-        for r in batch_rows:
-            rows[r["case"]] = r
-        write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
-        ran += len(batch_rows)
-        if bar is not None:
-            bar.update(len(batch_rows))
+    # Local: SIGTERM and SIGINT stop at a checkpoint. Ray: signals act as always, and a lost worker's
+    # batch is retried whole (agents.sweep_ray).
+    with (StopSignals() if args.backend == "local" else contextlib.nullcontext()) as stop:
+        if args.backend == "ray":
+            from .sweep_ray import run_on_ray
+
+            finished = run_on_ray(work, settings, args.address)
+        else:
+            local = {**settings, "out": str(out), "checkpoint_every_s": args.checkpoint_every_s, "command": command}
+            finished = (run_layout_batch(batch, g, local, stop) for batch, g in work)
+        try:
+            for batch_rows in finished:
+                for r in batch_rows:
+                    rows[r["case"]] = r
+                write_table(out, sorted(rows.values(), key=lambda r: order[r["case"]]), sch)
+                checkpoint_path(out, [r["case"] for r in batch_rows]).unlink(missing_ok=True)
+                ran += len(batch_rows)
+                if bar is not None:
+                    bar.update(len(batch_rows))
+                if stop is not None and stop.received is not None and ran < sum(len(b) for b, _ in work):
+                    raise RunStopped(out, float("nan"), stop.received, command)
+        except RunStopped as e:
+            if bar is not None:
+                bar.close()
+            where = (f"in a batch at t = {e.time_s:.4g} s, checkpoint {e.out_dir}" if math.isfinite(e.time_s)
+                     else "between batches")
+            print(f"owsc sweep: stopped by {e.signal_name} {where}; {ran} cases run now are in {out / TABLE}; "
+                  f"resume: {command}", file=sys.stderr)
+            return 128 + signal.Signals[e.signal_name].value
     if bar is not None:
         bar.close()
+    try:
+        (out / "batches").rmdir()  # empty once every batch begun is in the table
+    except OSError:
+        pass
     diverged = sorted(n for n in chosen if rows[n]["diverged"])
     print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran} from the table), {len(diverged)} diverged"
           + (f" ({', '.join(diverged[:5])}{', ...' if len(diverged) > 5 else ''})" if diverged else "") + f"; wrote {out}")

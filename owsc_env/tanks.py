@@ -149,6 +149,32 @@ class TankBatch:
         return [{"time_s": float(times[t]), "warm_phase": int(k), "damping": fs["pto_damping"][t].copy()}
                 for t, k in zip(tanks, phases)]
 
+    # ------------------------------------------------------------------ save / restore
+    _FIELDS = ("start_time_s", "steps_done", "action", "obs", "failed")  # besides failure_text
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """Everything the next step starts from, as host arrays for ``np.savez``: the simulator's whole
+        state (``sim.*``, Simulator.save_state) and the batch's own (``tanks.*``: each tank's start time,
+        steps done, last action, observation and failure)."""
+        d = {f"sim.{k}": v for k, v in self.sim.save_state().items()}
+        d.update({f"tanks.{k}": getattr(self, k).copy() for k in self._FIELDS})
+        d["tanks.failure_text"] = np.array(self.failure_text, dtype=str)
+        return d
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restores a :meth:`state_dict` of a batch of this scene and size (ValueError naming the entry
+        otherwise); the next step continues as the saved batch's would have."""
+        for k in self._FIELDS:
+            value, mine = np.asarray(d[f"tanks.{k}"]), getattr(self, k)
+            if value.shape != mine.shape:
+                raise ValueError(f"batch state entry tanks.{k} has shape {value.shape}, this batch expects {mine.shape} "
+                                 "(a state of another scene or tank count?)")
+        self.sim.load_state({k[4:]: v for k, v in d.items() if k.startswith("sim.")})
+        for k in self._FIELDS:
+            getattr(self, k)[...] = d[f"tanks.{k}"]
+        self.failure_text = [str(t) for t in d["tanks.failure_text"]]
+        self._remember(self.sim.flap_state(), self.sim.tank_times_s(), self.sim.tank_steps())
+
     # ------------------------------------------------------------------ step
     def step(self, actions, name: str = "action"):
         """Advances every live tank by one control interval with ``actions`` (tanks, flaps).

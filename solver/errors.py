@@ -43,9 +43,10 @@ class RunStopped(RuntimeError):
     """A run was asked to stop (SIGTERM or SIGINT) and left a checkpoint at ``time_s``; resuming
     continues it with nothing lost or repeated."""
 
-    def __init__(self, out_dir, time_s: float, signal_name: str):
+    def __init__(self, out_dir, time_s: float, signal_name: str, resume: str | None = None):
         self.out_dir = out_dir
         self.time_s = time_s
         self.signal_name = signal_name
+        resume = resume or f"owsc run --resume {out_dir}"
         super().__init__(f"run stopped by {signal_name} at t={time_s:.6g} s; checkpoint written to {out_dir} "
-                         f"(resume: owsc run --resume {out_dir})")
+                         f"(resume: {resume})")

@@ -143,3 +143,23 @@ def test_reset_can_choose_each_tanks_warm_phase(cache):
     np.testing.assert_array_equal(obs, again)  # a chosen start is the same start whatever the seed
     with pytest.raises(ValueError, match=r"options\['warm_phase'\] must be integers in \[0, 1\]"):
         env.reset(options={"warm_phase": [0, 5]})
+
+
+def test_batch_state_round_trip_and_refuses_another_batch(cache):
+    """TankBatch.state_dict after a step, loaded back, repeats the next two steps bit for bit (CPU); the
+    state of a one-tank batch is refused by a two-tank one, naming the entry."""
+    env = make(cache, 2, episode_s=0.2)  # no autoreset in the three steps (its draw is the env's, not the batch's)
+    env.reset(options={"warm_phase": [0, 1]})
+    act = np.array([[-0.5], [0.5]], np.float32)
+    env.step(act)
+    saved = env.tanks.state_dict()
+    first = [env.step(act)[:2] for _ in range(2)]
+    env.tanks.load_state_dict(saved)
+    again = [env.step(act)[:2] for _ in range(2)]
+    for (o1, r1), (o2, r2) in zip(first, again):
+        np.testing.assert_array_equal(o1, o2)
+        np.testing.assert_array_equal(r1, r2)
+    one = make(cache, 1)
+    one.reset()
+    with pytest.raises(ValueError, match=r"tanks\.start_time_s has shape \(1,\), this batch expects \(2,\)"):
+        env.tanks.load_state_dict(one.tanks.state_dict())

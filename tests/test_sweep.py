@@ -95,6 +95,35 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
     assert got[2]["particles_per_tank"] > got[0]["particles_per_tank"]  # the second flap
 
 
+def test_stopped_inside_a_batch_resumes_it_to_the_same_rows(tmp_path, cache, single_layout, capsys):
+    """SIGTERM while the one-flap batch runs (checkpointed every control interval): the sweep stops at a
+    checkpoint with exit 143 and no table; run again, it resumes the batch from there, and its rows are
+    those of the uninterrupted batch, bit for bit on the CPU, but for the wall time, which adds both
+    processes'."""
+    out = tmp_path / "sweep"
+    args = argv(out, cache, "--only", "single_*", "--checkpoint-every-s", "0")
+    proc = subprocess.Popen([sys.executable, "-m", "agents.cli", "sweep", *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 300
+        while not list(out.glob("batches/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        proc.kill()
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert "owsc sweep: stopped by SIGTERM in a batch" in err and "resume: owsc sweep" in err
+    assert not (out / "results.parquet").exists() and len(list(out.glob("batches/*.npz"))) == 1
+    assert sweep.main(args) == 0
+    assert "resuming the batch from" in capsys.readouterr().err
+    got = rows(out)
+    assert not (out / "batches").exists()  # removed once the batch is in the table
+    wall = "wall_time_per_tank_s"
+    assert [{k: v for k, v in r.items() if k != wall} for r in got] == [
+        {k: v for k, v in r.items() if k != wall} for r in single_layout]
+
+
 def test_a_different_set_is_another_sweep():
     grid = Path(GRID)
     h = lambda sets, dt: sweep.grid_hash(sweep.load_cases(grid, sets), dt)  # noqa: E731
@@ -141,6 +170,7 @@ def grid_file(tmp_path, axes: str) -> str:
     (lambda p: [GRID, "--set", "sph.bogus=1"], "'sph.bogus': unknown key"),
     (lambda p: [GRID, "--set", "run.duration_s=0.5"], "leaves no whole wave period"),
     (lambda p: [GRID, "--max-tanks", "0"], "--max-tanks"),
+    (lambda p: [GRID, "--checkpoint-every-s", "nan"], "--checkpoint-every-s: must be finite and >= 0"),
 ])
 def test_bad_input_exits_2_naming_the_cause(tmp_path, capsys, make_args, cause):
     with pytest.raises(SystemExit) as e:
@@ -181,12 +211,19 @@ def test_diverged_tank_is_a_row_with_its_cause(tmp_path, cache):
     assert len(healthy) == 1 and math.isfinite(healthy[0]["power_0_w"]) and healthy[0]["divergence"] is None
 
 
-def test_a_batch_equals_its_tanks_alone(tmp_path, cache):
+@pytest.fixture(scope="module")
+def single_layout(tmp_path_factory, cache):
+    """The rows of the one-flap layout's batch (2 tanks), run uninterrupted."""
+    out = tmp_path_factory.mktemp("single") / "sweep"
+    assert sweep.main(argv(out, cache, "--only", "single_*")) == 0
+    return rows(out)
+
+
+def test_a_batch_equals_its_tanks_alone(tmp_path, cache, single_layout):
     """Tanks are independent and the env does not depend on the batch: one case alone (a batch of one)
     gives the same numbers, bit for bit on the CPU, as in the batch of its layout."""
-    assert sweep.main(argv(tmp_path / "both", cache, "--only", "single_*")) == 0
     assert sweep.main(argv(tmp_path / "alone", cache, "--only", "single_damping-2")) == 0
-    both, (alone,) = rows(tmp_path / "both"), rows(tmp_path / "alone")
+    both, (alone,) = single_layout, rows(tmp_path / "alone")
     assert [r["tanks_in_batch"] for r in both] == [2, 2] and alone["tanks_in_batch"] == 1
     same = [k for k in alone if k.startswith(("power", "capture", "angle", "window"))]
     assert {k: both[1][k] for k in same} == {k: alone[k] for k in same}

@@ -49,7 +49,7 @@ def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
     output.write_npz(out_dir / CHECKPOINT, **arrays)
 
 
-class _StopSignals:
+class StopSignals:
     """While a run is going, SIGTERM and SIGINT only ask it to stop: the runner finishes the sample it is
     on, writes a checkpoint and raises RunStopped, so a run killed by a time limit (``timeout``, a
     batch scheduler) loses nothing. A second signal stops at once (KeyboardInterrupt)."""
@@ -143,7 +143,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
     if not resume:
         maybe_vtk(0.0)
     chosen = sorted(t for t in (cfg.run.vtk_times_s or []) if 0 < t <= cfg.run.duration_s)
-    with _StopSignals() as stop:
+    with StopSignals() as stop:
         try:
             for index in range(start, len(times)):
                 t_prev = times[index - 1] if index > 0 else 0.0

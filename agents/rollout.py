@@ -72,7 +72,8 @@ class Records:
 
 
 def stateless(policy) -> bool:
-    """Whether ``policy`` keeps no state between calls (what a checkpoint can resume)."""
+    """Whether ``policy`` keeps no state between calls (what a checkpoint can resume): one without
+    ``reset``, or TankGroups of such."""
     from .policies import TankGroups
 
     if isinstance(policy, TankGroups):

@@ -10,11 +10,13 @@ while writing leaves the previous checkpoint. It holds:
 - ``sim.*`` and ``tanks.*``: owsc_env.tanks.TankBatch.state_dict (the Simulator's State and Control and
   each tank's clock, steps, action, observation and failure);
 - ``rec.*``: the episode's records up to the last interval (agents.rollout.Records);
-- ``meta_json``: the batch's ``key`` (a checkpoint of another batch is not used), the intervals done,
-  the env's random generator (its autoreset draws), and the wall time spent on the batch so far (s).
+- ``meta_json``: the batch's ``key`` and the device kind (cpu or cuda; a checkpoint of another batch or
+  device is not used, nor one that does not fit the env's scene), the intervals done, the env's random
+  generator (its autoreset draws), and the wall time spent on the batch so far (s; the time after the
+  last checkpoint of a killed process is lost to it).
 
-Only stateless policies can be checkpointed (ConstantDamping; TankGroups of them): a policy's own state
-is not saved.
+Only policies without a ``reset`` (ConstantDamping, SB3Policy; TankGroups of them) can be checkpointed:
+a policy's own state is not saved.
 """
 
 from __future__ import annotations
@@ -27,6 +29,19 @@ from pathlib import Path
 import numpy as np
 
 META = "meta_json"
+
+
+def saved_key(path) -> str | None:
+    """The key of the checkpoint at ``path``; None where it cannot be read."""
+    try:
+        with np.load(path) as f:
+            return json.loads(bytes(f[META]).decode()).get("key")
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+def _device_kind(venv) -> str:
+    return "cuda" if venv.unwrapped.tanks.sim.model.device.is_cuda else "cpu"
 
 
 class RolloutCheckpoint:
@@ -57,7 +72,15 @@ class RolloutCheckpoint:
                 return None
             arrays = {k: f[k] for k in f.files if k != META}
         u = venv.unwrapped
-        u.tanks.load_state_dict({k: v for k, v in arrays.items() if k.startswith(("sim.", "tanks."))})
+        if meta.get("device") != _device_kind(venv):
+            print(f"warning: {self.path} was written on {meta.get('device')}, this batch runs on {_device_kind(venv)}: "
+                  "starting the batch afresh", file=sys.stderr)
+            return None
+        try:
+            u.tanks.load_state_dict({k: v for k, v in arrays.items() if k.startswith(("sim.", "tanks."))})
+        except ValueError as e:  # another scene (a config file edited since): the reset then overwrites every tank
+            print(f"warning: {self.path} does not fit this batch ({e}): starting the batch afresh", file=sys.stderr)
+            return None
         u.np_random.bit_generator.state = meta["rng"]
         self.wall_before_s = float(meta["wall_time_s"])
         print(f"resuming the batch from {self.path} after {meta['intervals_done']} of {u.tanks.max_steps} control "
@@ -70,7 +93,7 @@ class RolloutCheckpoint:
         u = venv.unwrapped
         arrays = u.tanks.state_dict()
         arrays.update({f"rec.{k}": v for k, v in records.to_arrays().items()})
-        meta = {"key": self.key, "intervals_done": records.steps, "rng": u.np_random.bit_generator.state,
+        meta = {"key": self.key, "device": _device_kind(venv), "intervals_done": records.steps, "rng": u.np_random.bit_generator.state,
                 "wall_time_s": self.wall_time_s()}
         arrays[META] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
         output.write_npz(self.path, **arrays)

@@ -62,9 +62,13 @@ so far), and removed once the batch's rows are in the table: a rerun resumes a k
 checkpoint, with the rows an uninterrupted batch gives (bit for bit on the CPU) and its
 ``wall_time_per_tank_s`` counting every process's time. SIGTERM or SIGINT (a ``timeout``, a batch
 scheduler) stops the sweep at the end of the control interval it is on, after a checkpoint (exit 128 +
-the signal's number; a second signal stops at once); the warm-up before a batch's first interval is not
-checkpointed but cached (owsc_env.warm_start). A checkpoint is used only by the batch it was written for:
-rerun with the same ``--max-tanks``. Exit codes: 0 done, 1 a case diverged (its row says how), 2 bad input
+the signal's number), or before the next batch or calibration run; a second signal stops at once
+(KeyboardInterrupt, exit 130; the table and the checkpoint are whole, each being written to a temporary
+name and renamed). The warm-up before a batch's first interval is not checkpointed but cached
+(owsc_env.warm_start), and a calibration continues from the runs it had finished
+(solver.running.calibration). A checkpoint is used only by the
+batch it was written for, on the same kind of device: rerun with the same ``--max-tanks``; checkpoints
+whose cases are all in the table are removed when a sweep ends. Exit codes: 0 done, 1 a case diverged (its row says how), 2 bad input
 (``owsc sweep: error: ...`` naming the cause), 128 + N stopped by signal N.
 """
 
@@ -202,6 +206,21 @@ def checkpoint_path(out: Path, names: list[str]) -> Path:
     return out / "batches" / (hashlib.sha256(json.dumps(names).encode()).hexdigest()[:16] + ".npz")
 
 
+def remove_finished_checkpoints(out: Path, done) -> None:
+    """Removes the checkpoints whose cases are all in the table (left by another ``--max-tanks`` or
+    ``--only``, or by a kill between a table's write and its batch's clean-up), then ``batches/`` if empty."""
+    from .rollout_checkpoint import saved_key
+
+    for f in (out / "batches").glob("*.npz"):
+        key = saved_key(f)
+        if key is not None and set(json.loads(key)) <= set(done):
+            f.unlink(missing_ok=True)
+    try:
+        (out / "batches").rmdir()
+    except OSError:  # absent, or a checkpoint of cases still to run
+        pass
+
+
 def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, device, cache_dir,
               calibration=None, checkpoint=None) -> list[dict]:
     """The rows of ``batch`` (cases of ``group``, one layout) as the tanks of one OWSCVectorEnv; with
@@ -267,13 +286,15 @@ def run_layout_batch(batch: list[Case], group: list[Case], settings: dict, stop=
     ``settings``: control_interval_s, device, cache_dir, calibrate, and for checkpoints inside the batch
     ``out`` (the sweep folder; None: none) and ``checkpoint_every_s``; ``stop``
     (solver.running.runner.StopSignals) ends the batch early at a checkpoint."""
+    from solver.errors import RunStopped
+
     from .rollout_checkpoint import RolloutCheckpoint
 
-    checkpoint = None
-    if settings.get("out") is not None:
-        names = [c.name for c in batch]
-        checkpoint = RolloutCheckpoint(checkpoint_path(Path(settings["out"]), names), json.dumps(names),
-                                       settings["checkpoint_every_s"], stop, resume_hint=settings.get("command"))
+    def stop_here(signal_name):  # before the batch's env exists: nothing to checkpoint
+        raise RunStopped(settings.get("out"), float("nan"), signal_name, settings.get("command"))
+
+    if stop is not None and stop.received is not None:
+        stop_here(stop.received)
     calibration = None
     if settings["calibrate"]:
         from solver.running.calibration import CalibrationFailed, calibrate
@@ -284,10 +305,19 @@ def run_layout_batch(batch: list[Case], group: list[Case], settings: dict, stop=
                                     log=lambda m: print(f"{first.layout}: {m}", file=sys.stderr))
         except CalibrationFailed as e:  # the layout's cases are rows that say so, and the sweep goes on
             return [failed_row(c, f"wave calibration failed: {e}") for c in batch]
+        except RunStopped as e:  # a calibration run's own checkpoint dies with its temporary folder
+            stop_here(e.signal_name)
         if not calibration.converged:
             print(f"warning: {first.name}'s wave calibrated to {100 * calibration.error:+.1f} % of its target "
                   f"(not within 2 % after {len(calibration.iterations)} runs); its rows carry the best factor",
                   file=sys.stderr)
+        if stop is not None and stop.received is not None:  # received in the calibration's last sample
+            stop_here(stop.received)
+    checkpoint = None
+    if settings.get("out") is not None:  # made after the calibration: its wall time is the batch's alone
+        names = [c.name for c in batch]
+        checkpoint = RolloutCheckpoint(checkpoint_path(Path(settings["out"]), names), json.dumps(names),
+                                       settings["checkpoint_every_s"], stop, resume_hint=settings.get("command"))
     return run_batch(batch, group, settings["control_interval_s"], settings["device"], settings["cache_dir"], calibration,
                      checkpoint)
 
@@ -441,10 +471,7 @@ def main(argv: list[str] | None = None) -> int:
             return 128 + signal.Signals[e.signal_name].value
     if bar is not None:
         bar.close()
-    try:
-        (out / "batches").rmdir()  # empty once every batch begun is in the table
-    except OSError:
-        pass
+    remove_finished_checkpoints(out, rows.keys())
     diverged = sorted(n for n in chosen if rows[n]["diverged"])
     print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran} from the table), {len(diverged)} diverged"
           + (f" ({', '.join(diverged[:5])}{', ...' if len(diverged) > 5 else ''})" if diverged else "") + f"; wrote {out}")

@@ -67,6 +67,34 @@ def test_calibrate_iterates_records_and_caches(tmp_path, monkeypatch):
     assert len(runs) == 4  # ... another wave is calibrated afresh
 
 
+def test_calibration_stopped_after_a_run_continues_from_it(tmp_path, monkeypatch):
+    """A calibration stopped in its second run (SIGTERM: RunStopped) keeps its first run; called again it
+    runs only the second, and ends where an uninterrupted one does."""
+    from solver.errors import RunStopped
+
+    runs = []
+
+    def fake_run_case(cfg, out_dir, device=None, **_):
+        s = cfg.waves.generation_height_scale
+        if len(runs) == 1 and not stopped:
+            stopped.append(s)
+            raise RunStopped(out_dir, 1.0, "SIGTERM")
+        runs.append(s)
+        return {"wave_height_structure_m": cfg.waves.height_m * 0.85 * s, "wall_time_s": 1.0, "device": "fake"}
+
+    stopped = []
+    import solver.running.runner as runner
+    monkeypatch.setattr(runner, "run_case", fake_run_case)
+    cfg = load_config(TINY, LONG)
+    with pytest.raises(RunStopped):
+        cal.calibrate(cfg, "cpu", tmp_path, tolerance=0.01, log=lambda s: None)
+    assert runs == [1.0] and len(list((tmp_path / "calibration").glob("*.runs.json"))) == 1
+    result = cal.calibrate(cfg, "cpu", tmp_path, tolerance=0.01, log=lambda s: None)
+    assert runs == [1.0, pytest.approx(1 / 0.85)] and stopped == runs[1:]  # the stopped run, and only it, again
+    assert result.converged and result.factor == pytest.approx(1 / 0.85) and len(result.iterations) == 2
+    assert not list((tmp_path / "calibration").glob("*.runs.json"))  # gone with the result
+
+
 def test_calibrate_refuses_a_record_too_short_and_reports_a_run_without_wave(tmp_path, monkeypatch):
     from solver.errors import ConfigError
 

@@ -123,6 +123,26 @@ def test_killed_run_resumes_to_the_same_result(tmp_path):
     assert again.returncode == 2 and "finished" in again.stderr
 
 
+def test_nested_stop_signals_share_what_they_received():
+    """A run's StopSignals inside a sweep's: a signal the inner one takes reaches the outer one when the
+    run ends (even one too late for the run to act on), and one the outer took first stops the inner run."""
+    import os
+    import signal
+
+    from solver.running.runner import StopSignals
+
+    before = signal.getsignal(signal.SIGTERM)
+    with StopSignals() as outer:
+        with StopSignals() as inner:
+            os.kill(os.getpid(), signal.SIGTERM)
+        assert inner.received == outer.received == "SIGTERM"
+        with StopSignals() as later:
+            assert later.received == "SIGTERM"
+    assert signal.getsignal(signal.SIGTERM) is before
+    with StopSignals() as alone:
+        assert alone.received is None
+
+
 def test_sigterm_stops_at_a_checkpoint_and_resume_loses_nothing(tmp_path, monkeypatch):
     """SIGTERM (a time limit's kill) mid-run: the runner checkpoints after the current sample and
     raises RunStopped; resuming ends exactly where an uninterrupted run does; `owsc run` exits 143."""

@@ -124,6 +124,26 @@ def test_stopped_inside_a_batch_resumes_it_to_the_same_rows(tmp_path, cache, sin
         {k: v for k, v in r.items() if k != wall} for r in single_layout]
 
 
+def test_checkpoints_of_finished_cases_are_removed(tmp_path):
+    """A checkpoint whose cases are all in the table goes when a sweep ends (left by another --max-tanks);
+    one naming a case still to run stays, and so does the folder; an unreadable file is left alone."""
+    from agents.rollout_checkpoint import META
+
+    def write(names):
+        path = sweep.checkpoint_path(tmp_path, names)
+        path.parent.mkdir(exist_ok=True)
+        np.savez(path, **{META: np.frombuffer(json.dumps({"key": json.dumps(names)}).encode(), np.uint8)})
+        return path
+
+    stale, pending = write(["a", "b"]), write(["b", "c"])
+    (tmp_path / "batches" / "junk.npz").write_bytes(b"not a checkpoint")
+    sweep.remove_finished_checkpoints(tmp_path, {"a", "b"})
+    assert not stale.exists() and pending.exists() and (tmp_path / "batches" / "junk.npz").exists()
+    (tmp_path / "batches" / "junk.npz").unlink()
+    sweep.remove_finished_checkpoints(tmp_path, {"a", "b", "c"})
+    assert not (tmp_path / "batches").exists()
+
+
 def test_a_different_set_is_another_sweep():
     grid = Path(GRID)
     h = lambda sets, dt: sweep.grid_hash(sweep.load_cases(grid, sets), dt)  # noqa: E731

@@ -17,7 +17,9 @@ The measured height is the first harmonic at the structure gauge over the whole 
 wave's arrival (``wave_height_structure_m`` of the waves case; a JONSWAP sea: ``hm0_structure_m``).
 The result is cached as JSON under CACHE/calibration/<key>.json, the key a hash of the empty tank's
 resolved config without the scale, so every case of one wave condition, dp and tank shares it, and of
-the solver's code (solver.core.fingerprint), so a changed scheme calibrates again.
+the solver's code (solver.core.fingerprint), so a changed scheme calibrates again. Each finished run is
+recorded at once in CACHE/calibration/<key>.runs.json (removed with the result), so a calibration
+stopped between or during its runs continues from the runs it had finished.
 """
 
 from __future__ import annotations
@@ -148,8 +150,13 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
             return Calibration(**{k: stored[k] for k in ("factor", "target_height_m", "measured_height_m", "converged",
                                                          "iterations", "key")}, cached=True)
     target = empty.waves.height_m
-    scale, iterations = 1.0, []
-    for k in range(max_iterations):
+    runs_path = path.with_suffix(".runs.json")  # the runs of a calibration not finished yet
+    iterations = json.loads(runs_path.read_text())["iterations"] if runs_path.is_file() else []
+    if iterations:
+        log(f"calibration: {len(iterations)} earlier run(s) from {runs_path}")
+    done = any(abs(it["error"]) <= tolerance for it in iterations)
+    scale = next_scale(iterations, target) if iterations else 1.0
+    for k in range(len(iterations), 0 if done else max_iterations):
         run_cfg = dataclasses.replace(empty, waves=dataclasses.replace(empty.waves, generation_height_scale=scale),
                                       run=dataclasses.replace(empty.run, progress=False))
         with tempfile.TemporaryDirectory(prefix="owsc-calibration-") as tmp:
@@ -163,7 +170,8 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
                                     f"({summary.get('analysis_note') or measured})")
         error = measured / target - 1
         iterations.append({"scale": scale, "measured_height_m": measured, "error": error,
-                           "wall_time_s": summary["wall_time_s"]})
+                           "wall_time_s": summary["wall_time_s"], "device": summary.get("device")})
+        output.write_json(runs_path, {"iterations": iterations})
         log(f"calibration {k + 1}: scale {scale:.4f} -> H {measured:.5g} m ({100 * error:+.2f} % of {target:g} m)")
         if abs(error) <= tolerance:
             break
@@ -172,5 +180,6 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
     result = Calibration(factor=best["scale"], target_height_m=target, measured_height_m=best["measured_height_m"],
                          converged=abs(best["error"]) <= tolerance, iterations=iterations, key=key)
     output.write_json(path, {**result.to_dict(), "tolerance": tolerance, "max_iterations": max_iterations,
-                             "format": FORMAT, "device": summary.get("device"), "empty_tank": empty.to_dict()})
+                             "format": FORMAT, "device": iterations[-1].get("device"), "empty_tank": empty.to_dict()})
+    runs_path.unlink(missing_ok=True)
     return result

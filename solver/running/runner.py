@@ -52,7 +52,10 @@ def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
 class StopSignals:
     """While a run is going, SIGTERM and SIGINT only ask it to stop: the runner finishes the sample it is
     on, writes a checkpoint and raises RunStopped, so a run killed by a time limit (``timeout``, a
-    batch scheduler) loses nothing. A second signal stops at once (KeyboardInterrupt)."""
+    batch scheduler) loses nothing. A second signal stops at once (KeyboardInterrupt).
+
+    Nested (a run inside a sweep that also stops on signals): the inner one starts with the signal the
+    outer one has received, and hands a signal it received back to the outer one on exit."""
 
     SIGNALS = (signal.SIGTERM, signal.SIGINT)
 
@@ -60,9 +63,18 @@ class StopSignals:
         self.received: str | None = None
         self._previous = {}
 
+    def _outer(self):
+        """The StopSignals whose handler this one replaced, if any."""
+        handler = self._previous.get(signal.SIGTERM)
+        owner = getattr(handler, "__self__", None)
+        return owner if isinstance(owner, StopSignals) else None
+
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():  # handlers can only be set there
             self._previous = {s: signal.signal(s, self._handle) for s in self.SIGNALS}
+        outer = self._outer()
+        if outer is not None:
+            self.received = outer.received
         return self
 
     def _handle(self, signum, frame):
@@ -73,6 +85,9 @@ class StopSignals:
     def __exit__(self, *exc):
         for s, handler in self._previous.items():
             signal.signal(s, handler)
+        outer = self._outer()
+        if outer is not None and outer.received is None:
+            outer.received = self.received
         return False
 
 

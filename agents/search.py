@@ -3,6 +3,7 @@ candidates as the tanks of ONE OWSCVectorEnv, so the whole search is one batched
 
     owsc search CONFIG [--controller constant|switched] [--count N] [--centre NU] [--factors F ...]
                 [--phases K ...] [--set K=V ...] [--agent-config FILE] [env flags] [--device cpu|cuda] [--out DIR]
+                [--checkpoint-every-s S]
 
 constant: ``--count`` dampings log-spaced over the env's [nu_min, nu_max]. switched: SwitchedDamping
 (nu_out, nu_back) on the grid ``--centre`` x ``--factors`` squared (default centre: the linear-theory
@@ -12,12 +13,23 @@ whole wave periods that end the episode (as owsc evaluate; the whole episode if 
 period), summed over flaps, averaged over phases.
 Writes ``search.json`` (every candidate, the best, the linear optimum, the window, the env) and, with
 matplotlib, ``search.png`` (power against damping). Exit 1 if a candidate diverged, 2 bad input.
+
+Resumable (constant candidates): the batched episode is checkpointed to ``DIR/checkpoint.npz`` every
+``--checkpoint-every-s`` of wall time (default 120; agents.rollout_checkpoint), and SIGTERM or SIGINT
+stops the search at the end of the control interval it is on, after a checkpoint (exit 128 + the
+signal's number). The same command with ``--out DIR`` then resumes it, and ends with the search.json an
+uninterrupted search writes (bit for bit on the CPU, but for the wall time); ``DIR/search_args.json``
+holds the arguments a resume must match. Switched candidates keep state and are not checkpointed: a
+stopped switched search starts again from its warm start.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import shlex
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -111,7 +123,39 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--factors", type=float, nargs="+", default=list(DEFAULT_FACTORS),
                    help=f"switched: factors of the centre for nu_out and nu_back (default {DEFAULT_FACTORS})")
     p.add_argument("--phases", type=int, nargs="+", default=None, help="warm phases to start from (default all)")
+    p.add_argument("--checkpoint-every-s", type=float, default=120.0,
+                   help="constant: checkpoint the episode this often (s of wall time, default 120; 0: every control "
+                        "interval); the same command with --out DIR resumes a stopped search")
     return p
+
+
+ARGS = "search_args.json"
+NOT_MATCHED = ("out", "checkpoint_every_s")  # what a resume may change
+
+
+def search_arguments(args) -> dict:
+    """The arguments a resume must repeat."""
+    return {k: v for k, v in vars(args).items() if k not in NOT_MATCHED}
+
+
+def open_out(args, parser) -> tuple[Path, bool]:
+    """(the search folder, whether it resumes a stopped search): ``--out`` holding this search's
+    arguments and no search.json is resumed; else a new or empty folder (solver.running.output)."""
+    from solver.running import output
+
+    mine = search_arguments(args)
+    if args.out is not None and (Path(args.out) / ARGS).is_file() and not (Path(args.out) / "search.json").exists():
+        out = Path(args.out)
+        if json.loads((out / ARGS).read_text()) != mine:
+            parser.error(f"argument --out: {out} holds a stopped search with other arguments ({out / ARGS}); "
+                         "run that command to resume it, or choose another folder")
+        return out, True
+    try:
+        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/search")
+    except FileExistsError as e:
+        parser.error(f"argument --out: {e}")
+    output.write_json(out / ARGS, mine)
+    return out, False
 
 
 def plot_search(rows: list[dict], linear_nu: float | None):
@@ -137,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --count: must be >= 2, got {args.count}")
     if any(not (math.isfinite(f) and f > 0) for f in args.factors):
         parser.error(f"argument --factors: must be finite and > 0, got {args.factors}")
+    if not (math.isfinite(args.checkpoint_every_s) and args.checkpoint_every_s >= 0):
+        parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
     from solver.running import output
 
     import warp as wp
@@ -161,16 +207,31 @@ def main(argv: list[str] | None = None) -> int:
         if centre is None:
             parser.error("argument --centre: needed where linear theory gives no optimum (a submerged flap)")
         candidates = switched_grid(centre, args.factors, dm.nu_min, dm.nu_max)
-    try:
-        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/search")
-    except FileExistsError as e:
-        parser.error(f"argument --out: {e}")
+    from solver.errors import RunStopped
+    from solver.running.runner import StopSignals
+
+    from .rollout_checkpoint import RolloutCheckpoint
+
+    out, resuming = open_out(args, parser)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    resume = "owsc search " + shlex.join(argv + ([] if args.out is not None else ["--out", str(out)]))
     wall0 = time.perf_counter()
-    try:
-        scores = run_candidates(venv, candidates, phases)
-    except ValueError as e:
-        parser.error(f"argument --phases: {e}")
-    wall = time.perf_counter() - wall0
+    with StopSignals() as stop:
+        checkpoint = None
+        if args.controller == "constant":
+            checkpoint = RolloutCheckpoint(out / "checkpoint.npz", json.dumps(search_arguments(args)),
+                                           args.checkpoint_every_s, stop, resume_hint=resume)
+        elif resuming:
+            print("owsc search: switched candidates are not checkpointed: the search starts again", file=sys.stderr)
+        try:
+            scores = run_candidates(venv, candidates, phases, checkpoint)
+        except ValueError as e:
+            parser.error(f"argument --phases: {e}")
+        except RunStopped as e:
+            print(f"owsc search: stopped by {e.signal_name} at t = {e.time_s:.4g} s; checkpoint {e.out_dir}; "
+                  f"resume: {resume}", file=sys.stderr)
+            return 128 + signal.Signals[e.signal_name].value
+    wall = checkpoint.wall_time_s() if checkpoint is not None else time.perf_counter() - wall0
     flux = venv.tanks.flux_w_m
     rows = score_table(candidates, scores, flux)
     top = best(rows)
@@ -179,6 +240,8 @@ def main(argv: list[str] | None = None) -> int:
                "tanks": venv.num_envs, "wall_time_s": wall, "warnings": notes, "env": spec,
                "device": venv.sim.device_name, "config": venv.sim.config.to_dict()}
     output.write_json(out / "search.json", summary)
+    if checkpoint is not None:
+        checkpoint.remove()
     if args.controller == "constant":
         try:
             output.write_png(out / "search.png", plot_search(rows, lin and lin["optimal_damping_n_m_s"]))

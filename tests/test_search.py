@@ -72,3 +72,10 @@ def test_stopped_search_resumes_to_the_same_result(tmp_path, cache, whole, capsy
     got = json.loads((out / "search.json").read_text())
     assert got["candidates"] == whole["candidates"] and got["best"] == whole["best"]
     assert not (out / "checkpoint.npz").exists()
+
+
+@pytest.mark.parametrize("value", ["nan", "-1"])
+def test_bad_checkpoint_interval_exits_2_naming_it(value, capsys):
+    with pytest.raises(SystemExit) as info:
+        search.main([TINY, "--checkpoint-every-s", value, "--device", "cpu"])
+    assert info.value.code == 2 and "argument --checkpoint-every-s: must be finite and >= 0" in capsys.readouterr().err

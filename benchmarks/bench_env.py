@@ -1,5 +1,6 @@
 """Env timings: warm-up (cache miss), make (cache hit), reset and control step of OWSCEnv and of
-OWSCVectorEnv at several batch sizes.
+OWSCVectorEnv at several batch sizes, and the cost of a batch's checkpoint (agents.rollout_checkpoint:
+TankBatch.state_dict written as a compressed .npz, then read and loaded back).
 
     python benchmarks/bench_env.py [--config configs/tiny/single_flap.yaml] [--set KEY=VALUE ...] [--device cpu|cuda]
                                    [--num-envs 1,4] [--control-interval-s 0.05] [--steps 5]
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 import tempfile
 import time
 import warnings
@@ -21,6 +23,24 @@ def _timed(fn):
     t0 = time.perf_counter()
     out = fn()
     return out, time.perf_counter() - t0
+
+
+def checkpoint_cost(venv, path: Path) -> dict:
+    """Wall time of writing and of loading back the batch's state (what a sweep's checkpoint holds
+    besides its small records), and the file's size."""
+    import numpy as np
+
+    from solver.running import output
+
+    tanks = venv.unwrapped.tanks
+    _, t_save = _timed(lambda: output.write_npz(path, **tanks.state_dict()))
+
+    def load():
+        with np.load(path) as f:
+            tanks.load_state_dict({k: f[k] for k in f.files})
+
+    _, t_load = _timed(load)
+    return {"checkpoint_save_wall_s": t_save, "checkpoint_load_wall_s": t_load, "checkpoint_bytes": path.stat().st_size}
 
 
 def bench(config: str, device: str | None, num_envs: list[int], control_interval_s: float, steps: int,
@@ -60,6 +80,7 @@ def bench(config: str, device: str | None, num_envs: list[int], control_interval
                                       "env_steps_per_s": n / step, "env_overhead": 1.0 - sim_share,
                                       "solver_steps_per_control_step": (venv.sim.batch_steps - batch0) / steps,
                                       "particle_steps_per_s": venv.sim.model.n * (venv.sim.batch_steps - batch0) / sum(times)})
+                out["vector"][-1].update(checkpoint_cost(venv, Path(cache) / f"checkpoint_{n}.npz"))
                 venv.close()
     return out
 
@@ -94,7 +115,9 @@ def main(argv: list[str] | None = None) -> int:
     for v in res["vector"]:
         print(f"OWSCVectorEnv({v['num_envs']}): reset {v['reset_wall_s'] * 1e3:.1f} ms, step {v['step_wall_s']:.3f} s, "
               f"{v['env_steps_per_s']:.2f} env steps/s, env overhead {100 * v['env_overhead']:.1f} %, "
-              f"{v['solver_steps_per_control_step']:.0f} solver steps, {v['particle_steps_per_s']:.3g} particle-steps/s")
+              f"{v['solver_steps_per_control_step']:.0f} solver steps, {v['particle_steps_per_s']:.3g} particle-steps/s; "
+              f"checkpoint {v['checkpoint_bytes'] / 1e6:.2f} MB, save {v['checkpoint_save_wall_s']:.2f} s, "
+              f"load {v['checkpoint_load_wall_s']:.2f} s")
     if args.out:
         from solver.running import output
         output.write_json(args.out, res)

@@ -53,3 +53,24 @@ def write_sweep_table(folder, rows):
 
     sweep.write_table(folder, rows, sweep.schema(2))
     return folder / "results.parquet"
+
+
+def sigterm_when(command: str, args: list[str], ready) -> tuple[int, str]:
+    """``owsc COMMAND ARGS`` in a subprocess, sent SIGTERM as soon as ``ready()`` is true (e.g. a checkpoint
+    file exists); its exit code and stderr."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "agents.cli", command, *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 300
+        while not ready() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        proc.kill()
+    return proc.returncode, err

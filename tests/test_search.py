@@ -4,14 +4,12 @@ of them, and a search stopped by SIGTERM resumed to the same search.json."""
 import json
 import math
 import signal
-import subprocess
-import sys
-import time
 
 import numpy as np
 import pytest
 
 from agents import search
+from helpers import sigterm_when
 
 TINY = "configs/tiny/single_flap.yaml"
 
@@ -51,17 +49,8 @@ def test_stopped_search_resumes_to_the_same_result(tmp_path, cache, whole, capsy
     Other arguments for the stopped folder are refused, naming search_args.json."""
     out = tmp_path / "stopped"
     args = argv(out, cache, "--checkpoint-every-s", "0")
-    proc = subprocess.Popen([sys.executable, "-m", "agents.cli", "search", *args], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 300
-        while not (out / "checkpoint.npz").exists() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.01)
-        proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=300)
-    finally:
-        proc.kill()
-    assert proc.returncode == 128 + signal.SIGTERM, err
+    code, err = sigterm_when("search", args, (out / "checkpoint.npz").exists)
+    assert code == 128 + signal.SIGTERM, err
     assert "owsc search: stopped by SIGTERM" in err and "resume: owsc search" in err
     assert (out / "checkpoint.npz").is_file() and not (out / "search.json").exists()
     with pytest.raises(SystemExit) as info:

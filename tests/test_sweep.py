@@ -16,6 +16,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from agents import sweep
+from helpers import sigterm_when
 from solver.bodies.flap_power import flap_power_summary
 from solver.config import load_config
 from solver.scene.build import resolve_wave_scene
@@ -102,17 +103,8 @@ def test_stopped_inside_a_batch_resumes_it_to_the_same_rows(tmp_path, cache, sin
     processes'."""
     out = tmp_path / "sweep"
     args = argv(out, cache, "--only", "single_*", "--checkpoint-every-s", "0")
-    proc = subprocess.Popen([sys.executable, "-m", "agents.cli", "sweep", *args], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 300
-        while not list(out.glob("batches/*.npz")) and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.01)
-        proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=300)
-    finally:
-        proc.kill()
-    assert proc.returncode == 128 + signal.SIGTERM, err
+    code, err = sigterm_when("sweep", args, lambda: bool(list(out.glob("batches/*.npz"))))
+    assert code == 128 + signal.SIGTERM, err
     assert "owsc sweep: stopped by SIGTERM in a batch" in err and "resume: owsc sweep" in err
     assert not (out / "results.parquet").exists() and len(list(out.glob("batches/*.npz"))) == 1
     assert sweep.main(args) == 0

@@ -29,7 +29,6 @@ import argparse
 import json
 import math
 import shlex
-import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -230,7 +229,7 @@ def main(argv: list[str] | None = None) -> int:
         except RunStopped as e:
             print(f"owsc search: stopped by {e.signal_name} at t = {e.time_s:.4g} s; checkpoint {e.out_dir}; "
                   f"resume: {resume}", file=sys.stderr)
-            return 128 + signal.Signals[e.signal_name].value
+            return e.exit_code
     wall = checkpoint.wall_time_s() if checkpoint is not None else time.perf_counter() - wall0
     flux = venv.tanks.flux_w_m
     rows = score_table(candidates, scores, flux)

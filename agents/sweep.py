@@ -81,7 +81,6 @@ import hashlib
 import json
 import math
 import shlex
-import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -468,7 +467,7 @@ def main(argv: list[str] | None = None) -> int:
                      else "between batches")
             print(f"owsc sweep: stopped by {e.signal_name} {where}; {ran} cases run now are in {out / TABLE}; "
                   f"resume: {command}", file=sys.stderr)
-            return 128 + signal.Signals[e.signal_name].value
+            return e.exit_code
     if bar is not None:
         bar.close()
     remove_finished_checkpoints(out, rows.keys())

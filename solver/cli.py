@@ -85,7 +85,7 @@ def cmd_run(args) -> int:
         return 1
     except RunStopped as exc:
         print(f"owsc run: {exc}", file=sys.stderr)
-        return _stopped_exit_code(exc)
+        return exc.exit_code
     except BaseException:
         if not args.resume and discard_run_dir(out, made):
             print(f"owsc run: the run failed before writing a result; removed {out}", file=sys.stderr)
@@ -93,13 +93,6 @@ def cmd_run(args) -> int:
     keys = ("particles", "steps", "sim_time_s", "wall_time_s", "particle_steps_per_s", "device")
     print(json.dumps({k: summary[k] for k in keys}, indent=2))
     return 0
-
-
-def _stopped_exit_code(exc: RunStopped) -> int:
-    """128 + the signal number, as a shell reports a process ended by that signal."""
-    import signal
-
-    return 128 + signal.Signals[exc.signal_name].value
 
 
 def cmd_grid(args) -> int:
@@ -148,7 +141,7 @@ def cmd_grid(args) -> int:
     if stopped is not None:
         report["stopped"] = folder.name
     print(json.dumps(report))
-    return _stopped_exit_code(stopped) if stopped is not None else 0
+    return stopped.exit_code if stopped is not None else 0
 
 
 def cmd_bench(args) -> int:

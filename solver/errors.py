@@ -50,3 +50,10 @@ class RunStopped(RuntimeError):
         resume = resume or f"owsc run --resume {out_dir}"
         super().__init__(f"run stopped by {signal_name} at t={time_s:.6g} s; checkpoint written to {out_dir} "
                          f"(resume: {resume})")
+
+    @property
+    def exit_code(self) -> int:
+        """128 + the signal's number, as a shell reports a process ended by that signal."""
+        import signal
+
+        return 128 + signal.Signals[self.signal_name].value

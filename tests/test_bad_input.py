@@ -130,6 +130,14 @@ def test_a_far_flap_that_grows_the_sized_tank_is_warned():
     assert not any("sizes the tank" in w for w in scene.validity_warnings)
 
 
+def test_a_cfl_beyond_the_checked_range_is_warned():
+    """Up to CFL 0.6 the standing wave keeps its period and loss; at 0.8 its loss doubles and at 1.0 it
+    diverges (benchmarks/RESULTS.md, "CFL"). Beyond 0.6 a run is allowed, with a warning naming the field."""
+    assert not any("sph.cfl" in w for w in check_scene(load_config(TINY, ["sph.cfl=0.6"])))
+    warnings = check_scene(load_config(TINY, ["sph.cfl=0.8"]))
+    assert any("sph.cfl = 0.8 is above 0.6" in w for w in warnings)
+
+
 # ------------------------------------------------------------------ no empty run folder (item 8)
 
 def test_a_run_that_fails_to_start_leaves_no_folder(tmp_path, monkeypatch):

@@ -32,6 +32,11 @@ FAIL_X, FAIL_Z, FAIL_VALUE, FAIL_TIME = 0, 1, 2, 3
 EOS_GAMMA = 7
 EOS_GAMMA_F = 7.0  # the same, as the float the kernels divide by
 
+# The largest sph.cfl the scheme's answers were checked at (benchmarks/RESULTS.md, "CFL"): up to it the
+# standing wave, the dam break and the flap keep their answers; at 0.8 the standing wave's loss doubles
+# and at 1.0 it diverges. A larger CFL is allowed, with a warning.
+CFL_CHECKED_MAX = 0.6
+
 # Smoothing length h = coef_h sqrt(2) dp; the kernel support (and the cell size) is 2h.
 H_PER_COEF_DP = math.sqrt(2.0)
 

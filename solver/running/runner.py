@@ -13,6 +13,7 @@ import yaml
 
 from ..cases import CASES
 from ..config import Config
+from ..core.constants import CFL_CHECKED_MAX
 from ..errors import RunStopped, SimulationDiverged
 from . import output
 
@@ -27,6 +28,14 @@ def sample_times(cfg: Config, extra: list[float]) -> list[float]:
 CHECKPOINT = "checkpoint.npz"
 
 
+def scheme_warnings(cfg: Config) -> list[str]:
+    """Warnings about the scheme's settings themselves (not the scene): a CFL beyond the checked range."""
+    if cfg.sph.cfl > CFL_CHECKED_MAX:
+        return [f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX:g}, the largest the answers were checked at: "
+                "the standing wave's loss doubles at 0.8 and it diverges at 1.0 (benchmarks/RESULTS.md)"]
+    return []
+
+
 def check_scene(cfg: Config) -> list[str]:
     """Resolves and checks the scene the Simulator will build from ``cfg`` without building it, so a
     layout that cannot be built raises its ConfigError before a run folder exists. Returns the
@@ -34,12 +43,12 @@ def check_scene(cfg: Config) -> list[str]:
     if cfg.case == "waves":
         from ..scene.build import resolve_wave_scene
 
-        return list(resolve_wave_scene(cfg)[1].validity_warnings)
+        return scheme_warnings(cfg) + list(resolve_wave_scene(cfg)[1].validity_warnings)
     if cfg.flaps.count:
         from ..scene.tank import flap_hinges_m
 
         flap_hinges_m(cfg)
-    return []
+    return scheme_warnings(cfg)
 
 
 def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
@@ -196,7 +205,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
         "divergence": diverged.to_dict() if diverged else None,
         "dp_m": m.dp, "h_m": m.h, "c0_m_s": m.c0, "integrator": cfg.sph.integrator,
         "density_diffusion": cfg.sph.density_diffusion, "resumed": resume,
-        "warnings": list(scene.wave.validity_warnings) if scene.wave is not None else [],
+        "warnings": scheme_warnings(cfg) + (list(scene.wave.validity_warnings) if scene.wave is not None else []),
     }
     if diverged is None:
         summary.update(case.summary())

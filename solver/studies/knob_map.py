@@ -39,6 +39,7 @@ from .speed_accuracy import run_folders
 COMMON = [
     ("baseline", []),
     ("cfl-0.1", ["sph.cfl=0.1"]), ("cfl-0.3", ["sph.cfl=0.3"]), ("cfl-0.4", ["sph.cfl=0.4"]), ("cfl-0.6", ["sph.cfl=0.6"]),
+    ("cfl-0.8", ["sph.cfl=0.8"]), ("cfl-1.0", ["sph.cfl=1.0"]),  # the standing wave degrades at 0.8 and fails at 1.0
     ("sound-5", ["sph.coef_sound=5"]), ("sound-20", ["sph.coef_sound=20"]),
     ("verlet", ["sph.integrator=verlet"]),
     ("ddt-fourtakas", ["sph.density_diffusion=fourtakas"]), ("ddt-molteni", ["sph.density_diffusion=molteni"]),

@@ -19,12 +19,21 @@ rate at the step's end, mean PTO power over the step per flap, reward), ``summar
 and over all: mean power per flap over the whole wave periods that end the episode, capture factor,
 absorbed energy, steps, wall time, the resolved config and the env arguments) and, with matplotlib,
 ``episode.png``. Exit codes: 0 done, 1 an episode diverged, 2 bad input (the message names the argument).
+
+Resumable by episode: each finished episode is kept in ``DIR/episodes/`` (written whole, then renamed)
+until the summary is written, and ``DIR/evaluate_args.json`` holds the arguments. SIGTERM or SIGINT
+stops the evaluation at the end of the control step it is in (exit 128 + the signal's number); the same
+command with ``--out DIR`` (the backend may differ) then runs only the episodes not yet finished, so a
+stop repeats at most the episode it cut, and the outputs are those of an uninterrupted evaluation.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import shlex
+import shutil
 import sys
 import time
 import warnings
@@ -33,6 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import resumable
 from .ray_tasks import add_backend_arguments, check_backend_arguments
 
 POLICIES = ("constant", "classical")  # or a run folder of owsc train
@@ -96,8 +106,10 @@ def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) 
     return window_mean_power(t_s, energy_j, t0, t_s[-1]), [float(t0), float(t_s[-1])]
 
 
-def run_episode(env, policy, seed: int | None, episode: int) -> tuple[list[dict], dict]:
-    """One episode through ``env.step``: its time-series rows and its summary."""
+def run_episode(env, policy, seed: int | None, episode: int, stop=None) -> tuple[list[dict], dict]:
+    """One episode through ``env.step``: its time-series rows and its summary. With ``stop`` (a
+    solver.running.runner.StopSignals) a signal received ends it after the control step it is in, raising
+    RunStopped (the episode is not kept)."""
     u = env.unwrapped
     obs, info = env.reset(seed=seed)
     phase = info["warm_phase"]
@@ -127,6 +139,10 @@ def run_episode(env, policy, seed: int | None, episode: int) -> tuple[list[dict]
         rows.append(row)
         if info["diverged"]:
             diverged, divergence = True, info["divergence"]
+        if stop is not None and stop.received and not (truncated or terminated):
+            from solver.errors import RunStopped
+
+            raise RunStopped(None, info["episode_time_s"], stop.received)
     wall = time.perf_counter() - wall0
     t_arr, e_arr = np.array(t), np.array(energy)
     power, window = period_window_power(t_arr, e_arr, u.tanks.scene.period_s)
@@ -215,7 +231,11 @@ def ray_episode(argv: list[str], k: int) -> tuple[list[dict], dict]:
     return run_episode(ev.env, ev.policy, episode_seed(args, k), k)
 
 
-def _episodes_on_ray(argv: list[str], args, device: str) -> list[tuple[list[dict], dict]]:
+def _episodes_on_ray(argv: list[str], args, device: str, todo: list[int], keep, stop) -> None:
+    """Episodes ``todo`` as Ray tasks, each handed to ``keep(k, result)`` as it finishes; a signal
+    received stops the loop at the next finished episode (RunStopped)."""
+    from solver.errors import RunStopped
+
     from .ray_tasks import map_tasks
 
     def on_lost(k, reason):
@@ -223,9 +243,43 @@ def _episodes_on_ray(argv: list[str], args, device: str) -> list[tuple[list[dict
                     "energy_j": None, "power_window_s": [], "mean_power_w": None, "capture_factor": None,
                     "capture_factor_episode": None, "wall_time_s": 0.0, "diverged": True, "divergence": reason}
 
-    results = dict(map_tasks(ray_episode, [(argv, k) for k in range(args.episodes)], device,
-                             lambda k: f"episode {k}", on_lost, args.address, command="owsc evaluate"))
-    return [results[k] for k in range(args.episodes)]
+    items = [(argv, k) for k in todo]
+    for i, result in map_tasks(ray_episode, items, device, lambda i: f"episode {todo[i]}",
+                               lambda i, reason: on_lost(todo[i], reason), args.address, command="owsc evaluate"):
+        keep(todo[i], result)
+        if stop.received:
+            raise RunStopped(None, 0.0, stop.received)
+
+
+# ---------------------------------------------------------------- the folder's finished episodes
+ARGS = "evaluate_args.json"
+NOT_MATCHED = ("out", "backend", "address")  # what a resume may change: the backends give the same episodes
+EPISODES = "episodes"  # DIR/episodes/<k>.json: a finished episode's rows and summary, until summary.json
+
+
+def episode_file(out: Path, k: int) -> Path:
+    return out / EPISODES / f"{k:06d}.json"
+
+
+def keep_episode(out: Path, k: int, result: tuple[list[dict], dict]) -> None:
+    """Episode k's rows and summary, written whole (a JSON that keeps NaN, so a resume reads back the
+    same numbers)."""
+    from solver.running import output
+
+    rows, summary = result
+    episode_file(out, k).parent.mkdir(exist_ok=True)
+    output.write_text(episode_file(out, k), json.dumps({"rows": rows, "summary": summary}))
+
+
+def kept_episodes(out: Path, count: int) -> dict[int, tuple[list[dict], dict]]:
+    """The episodes a stopped evaluation in ``out`` finished."""
+    done = {}
+    for k in range(count):
+        f = episode_file(out, k)
+        if f.is_file():
+            d = json.loads(f.read_text())
+            done[k] = (d["rows"], d["summary"])
+    return done
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -239,16 +293,35 @@ def main(argv: list[str] | None = None) -> int:
     env, u = ev.env, ev.env.unwrapped
     for note in ev.notes:
         print(f"warning: {note}", file=sys.stderr)
-    try:  # after the env is made, so that bad input leaves no folder
-        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/evaluate")
-    except FileExistsError as e:
-        parser.error(f"argument --out: {e}")
+    # After the env is made, so that bad input leaves no folder.
+    out, resuming = resumable.open_out(args, parser, args_file=ARGS, done_file="summary.json", not_matched=NOT_MATCHED,
+                                       stem=Path(args.config).stem, root="runs/evaluate", command="evaluation")
+    kept = kept_episodes(out, args.episodes) if resuming else {}
+    todo = [k for k in range(args.episodes) if k not in kept]
+    if resuming:
+        print(f"owsc evaluate: resuming {out}: {len(kept)} of {args.episodes} episodes finished", file=sys.stderr)
 
-    if args.backend == "ray":
-        device = "cuda" if u.sim.device_name.startswith("cuda") else "cpu"  # the workers use what the driver found
-        done = _episodes_on_ray(argv + ["--device", device], args, device)
-    else:
-        done = [run_episode(env, ev.policy, episode_seed(args, k), k) for k in range(args.episodes)]
+    def keep(k, result):
+        keep_episode(out, k, result)
+        kept[k] = result
+
+    from solver.errors import RunStopped
+    from solver.running.runner import StopSignals
+
+    resume = "owsc evaluate " + shlex.join(argv + ([] if args.out is not None else ["--out", str(out)]))
+    with StopSignals() as stop:
+        try:
+            if args.backend == "ray":
+                device = "cuda" if u.sim.device_name.startswith("cuda") else "cpu"  # the workers use what the driver found
+                _episodes_on_ray(argv + ["--device", device], args, device, todo, keep, stop)
+            else:
+                for k in todo:
+                    keep(k, run_episode(env, ev.policy, episode_seed(args, k), k, stop))
+        except RunStopped as e:
+            print(f"owsc evaluate: stopped by {e.signal_name}; {len(kept)} of {args.episodes} episodes finished "
+                  f"and kept in {out / EPISODES}; resume: {resume}", file=sys.stderr)
+            return e.exit_code
+    done = [kept[k] for k in range(args.episodes)]
     rows = [r for episode_rows, _ in done for r in episode_rows]
     episodes = [e for _, e in done]
     output.write_csv(out / "timeseries.csv", rows)
@@ -265,6 +338,7 @@ def main(argv: list[str] | None = None) -> int:
                "power_note": "mean over the whole wave periods ending at the episode's end, from the PTO energy counter",
                "config": u.sim.config.to_dict()}
     output.write_json(out / "summary.json", summary)
+    shutil.rmtree(out / EPISODES, ignore_errors=True)  # the summary and the time series now hold them
     try:
         from .episode_plot import plot_episode
     except ImportError:  # matplotlib missing: the figure is optional

@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import env_args
+from . import env_args, resumable
 
 DEFAULT_FACTORS = (0.25, 0.5, 1.0, 2.0, 4.0)
 
@@ -134,27 +134,13 @@ NOT_MATCHED = ("out", "checkpoint_every_s")  # what a resume may change
 
 def search_arguments(args) -> dict:
     """The arguments a resume must repeat."""
-    return {k: v for k, v in vars(args).items() if k not in NOT_MATCHED}
+    return resumable.arguments(args, NOT_MATCHED)
 
 
 def open_out(args, parser) -> tuple[Path, bool]:
-    """(the search folder, whether it resumes a stopped search): ``--out`` holding this search's
-    arguments and no search.json is resumed; else a new or empty folder (solver.running.output)."""
-    from solver.running import output
-
-    mine = search_arguments(args)
-    if args.out is not None and (Path(args.out) / ARGS).is_file() and not (Path(args.out) / "search.json").exists():
-        out = Path(args.out)
-        if json.loads((out / ARGS).read_text()) != mine:
-            parser.error(f"argument --out: {out} holds a stopped search with other arguments ({out / ARGS}); "
-                         "run that command to resume it, or choose another folder")
-        return out, True
-    try:
-        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/search")
-    except FileExistsError as e:
-        parser.error(f"argument --out: {e}")
-    output.write_json(out / ARGS, mine)
-    return out, False
+    """(the search folder, whether it resumes a stopped search): agents.resumable.open_out."""
+    return resumable.open_out(args, parser, args_file=ARGS, done_file="search.json", not_matched=NOT_MATCHED,
+                              stem=Path(args.config).stem, root="runs/search", command="search")
 
 
 def plot_search(rows: list[dict], linear_nu: float | None):

@@ -103,6 +103,47 @@ def test_evaluate_refuses_a_used_out_folder(tmp_path, cache, capsys):
     assert e.value.code == 2 and "--out" in capsys.readouterr().err
 
 
+def _outputs(folder):
+    """What an evaluation wrote, less its wall times."""
+    summary = json.loads((folder / "summary.json").read_text())
+    for ep in summary["episodes"]:
+        ep.pop("wall_time_s")
+    return (folder / "timeseries.csv").read_text(), summary
+
+
+def test_stopped_evaluation_resumes_to_the_same_outputs(tmp_path, cache):
+    """SIGTERM in an evaluation's second episode: exit 143 with the first episode kept; the same command
+    runs the other two and writes what an uninterrupted evaluation writes (bit for bit on the CPU, but
+    the wall times)."""
+    from helpers import sigterm_when
+
+    args = [TINY, "--damping", "0.5", "--episode-s", "0.4", "--control-interval-s", "0.025", "--warm-phases", "2",
+            "--warmup-s", "0.2", "--set", "run.block_steps=8", "--device", "cpu", "--cache-dir", str(cache),
+            "--episodes", "3"]
+    assert evaluate_main(args + ["--out", str(tmp_path / "whole")]) == 0
+    stopped = tmp_path / "stopped"
+    code, err = sigterm_when("evaluate", args + ["--out", str(stopped)],
+                             lambda: (stopped / "episodes" / "000000.json").exists())
+    assert code == 143, err
+    assert "stopped by SIGTERM" in err and "resume: owsc evaluate" in err
+    assert not (stopped / "summary.json").exists() and (stopped / "episodes" / "000000.json").is_file()
+    assert not (stopped / "episodes" / "000002.json").exists()
+    assert evaluate_main(args + ["--out", str(stopped)]) == 0
+    assert _outputs(stopped) == _outputs(tmp_path / "whole")
+    assert not (stopped / "episodes").exists()  # the summary holds them now
+
+
+def test_evaluate_resume_refuses_other_arguments(tmp_path, cache, capsys):
+    assert run_evaluate(tmp_path, cache) == 0
+    (tmp_path / "eval" / "summary.json").unlink()  # as a stopped evaluation leaves it
+    with pytest.raises(SystemExit) as e:
+        evaluate_main([TINY, "--damping", "0.7", "--episode-s", "0.1", "--control-interval-s", "0.025",
+                       "--warm-phases", "2", "--warmup-s", "0.2", "--set", "run.block_steps=8", "--device", "cpu",
+                       "--cache-dir", str(cache), "--out", str(tmp_path / "eval")])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and "--out" in err and "evaluate_args.json" in err
+
+
 def test_evaluate_config_without_flaps_exits_2(capsys, tmp_path):
     with pytest.raises(SystemExit) as e:
         evaluate_main(["configs/validation/dam_break.yaml", "--damping", "1", "--device", "cpu",

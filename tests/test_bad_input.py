@@ -132,10 +132,13 @@ def test_a_far_flap_that_grows_the_sized_tank_is_warned():
 
 def test_a_cfl_beyond_the_checked_range_is_warned():
     """Up to CFL 0.6 the standing wave keeps its period and loss; at 0.8 its loss doubles and at 1.0 it
-    diverges (benchmarks/RESULTS.md, "CFL"). Beyond 0.6 a run is allowed, with a warning naming the field."""
-    assert not any("sph.cfl" in w for w in check_scene(load_config(TINY, ["sph.cfl=0.6"])))
-    warnings = check_scene(load_config(TINY, ["sph.cfl=0.8"]))
-    assert any("sph.cfl = 0.8 is above 0.6" in w for w in warnings)
+    diverges; the WC4 flap keeps its power at 0.4 and diverges at 0.6 (benchmarks/RESULTS.md, "CFL").
+    Beyond the checked range a run is allowed, with a warning naming the field."""
+    standing = str(ROOT / "configs/validation/standing_wave.yaml")
+    assert not any("sph.cfl" in w for w in check_scene(load_config(standing, ["sph.cfl=0.6"])))
+    assert any("sph.cfl = 0.8 is above 0.6" in w for w in check_scene(load_config(standing, ["sph.cfl=0.8"])))
+    assert not any("sph.cfl" in w for w in check_scene(load_config(TINY, ["sph.cfl=0.4"])))
+    assert any("sph.cfl = 0.6 is above 0.4" in w for w in check_scene(load_config(TINY, ["sph.cfl=0.6"])))
 
 
 # ------------------------------------------------------------------ no empty run folder (item 8)

@@ -32,10 +32,12 @@ FAIL_X, FAIL_Z, FAIL_VALUE, FAIL_TIME = 0, 1, 2, 3
 EOS_GAMMA = 7
 EOS_GAMMA_F = 7.0  # the same, as the float the kernels divide by
 
-# The largest sph.cfl the scheme's answers were checked at (benchmarks/RESULTS.md, "CFL"): up to it the
-# standing wave, the dam break and the flap keep their answers; at 0.8 the standing wave's loss doubles
-# and at 1.0 it diverges. A larger CFL is allowed, with a warning.
+# The largest sph.cfl the scheme's answers were checked at (benchmarks/RESULTS.md, "CFL"), above which a
+# run is allowed with a warning: the standing wave and the dam break keep their answers to 0.6 (at 0.8
+# the standing wave's loss doubles, at 1.0 both diverge); the WC4 flap keeps its power at 0.4 (+0.8 %)
+# and diverges at 0.6, at the flap's top.
 CFL_CHECKED_MAX = 0.6
+CFL_CHECKED_MAX_FLAPS = 0.4
 
 # Smoothing length h = coef_h sqrt(2) dp; the kernel support (and the cell size) is 2h.
 H_PER_COEF_DP = math.sqrt(2.0)

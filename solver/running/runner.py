@@ -13,7 +13,7 @@ import yaml
 
 from ..cases import CASES
 from ..config import Config
-from ..core.constants import CFL_CHECKED_MAX
+from ..core.constants import CFL_CHECKED_MAX, CFL_CHECKED_MAX_FLAPS
 from ..errors import RunStopped, SimulationDiverged
 from . import output
 
@@ -30,6 +30,9 @@ CHECKPOINT = "checkpoint.npz"
 
 def scheme_warnings(cfg: Config) -> list[str]:
     """Warnings about the scheme's settings themselves (not the scene): a CFL beyond the checked range."""
+    if cfg.flaps.count and cfg.sph.cfl > CFL_CHECKED_MAX_FLAPS:
+        return [f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX_FLAPS:g}, the largest a flap's answers were "
+                "checked at: the WC4 flap diverges at 0.6 (benchmarks/RESULTS.md)"]
     if cfg.sph.cfl > CFL_CHECKED_MAX:
         return [f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX:g}, the largest the answers were checked at: "
                 "the standing wave's loss doubles at 0.8 and it diverges at 1.0 (benchmarks/RESULTS.md)"]

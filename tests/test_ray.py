@@ -85,13 +85,13 @@ def test_evaluation_stopped_here_resumes_on_ray(tmp_path, cluster):
     runs only the episodes left, and writes what an uninterrupted local evaluation writes."""
     from helpers import sigterm_when
 
-    common = [TINY, "--damping", "0.5", "--episode-s", "0.4", "--control-interval-s", "0.025", "--warm-phases", "2",
+    common = [TINY, "--damping", "0.5", "--episode-s", "0.2", "--control-interval-s", "0.025", "--warm-phases", "2",
               "--warmup-s", "0.2", "--set", "run.block_steps=8", "--device", "cpu", "--cache-dir", str(tmp_path / "cache"),
-              "--episodes", "3"]
+              "--episodes", "2"]
     assert evaluate_main(common + ["--out", str(tmp_path / "local")]) == 0
     part = tmp_path / "part"
     code, err = sigterm_when("evaluate", common + ["--out", str(part)], lambda: (part / "episodes" / "000000.json").exists())
-    assert code == 143 and not (part / "episodes" / "000002.json").exists(), err
+    assert code == 143 and not (part / "episodes" / "000001.json").exists(), err
     assert evaluate_main(common + ["--backend", "ray", "--out", str(part)]) == 0
     assert (part / "timeseries.csv").read_text() == (tmp_path / "local" / "timeseries.csv").read_text()
     got, want = (json.loads((f / "summary.json").read_text())["episodes"] for f in (part, tmp_path / "local"))

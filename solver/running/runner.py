@@ -46,12 +46,18 @@ def check_scene(cfg: Config) -> list[str]:
     if cfg.case == "waves":
         from ..scene.build import resolve_wave_scene
 
-        return scheme_warnings(cfg) + list(resolve_wave_scene(cfg)[1].validity_warnings)
+        return run_warnings(cfg, resolve_wave_scene(cfg)[1])
     if cfg.flaps.count:
         from ..scene.tank import flap_hinges_m
 
         flap_hinges_m(cfg)
-    return scheme_warnings(cfg)
+    return run_warnings(cfg, None)
+
+
+def run_warnings(cfg: Config, wave) -> list[str]:
+    """Everything a run warns of (``warnings`` in its summary): the scheme's settings, then the wave
+    scene's ``validity_warnings`` (``wave``: the resolved WaveScene, or None)."""
+    return scheme_warnings(cfg) + (list(wave.validity_warnings) if wave is not None else [])
 
 
 def _write_checkpoint(out_dir: Path, sim, case, rows, next_index: int) -> None:
@@ -208,7 +214,7 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
         "divergence": diverged.to_dict() if diverged else None,
         "dp_m": m.dp, "h_m": m.h, "c0_m_s": m.c0, "integrator": cfg.sph.integrator,
         "density_diffusion": cfg.sph.density_diffusion, "resumed": resume,
-        "warnings": scheme_warnings(cfg) + (list(scene.wave.validity_warnings) if scene.wave is not None else []),
+        "warnings": run_warnings(cfg, scene.wave),
     }
     if diverged is None:
         summary.update(case.summary())

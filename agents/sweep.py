@@ -398,17 +398,23 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"argument --only: {pattern!r} matches no case of {grid}")
     chosen = {c.name for c in cases if not args.only or any(fnmatch.fnmatchcase(c.name, p) for p in args.only)}
     groups = layout_groups(cases)
+    warned: dict[str, list[str]] = {}  # each warning once, with the layouts it concerns
     for g in groups:
         if any(c.name in chosen for c in g):
             try:
                 episode_plan(g[0].cfg, args.control_interval_s)
-                check_scene(g[0].cfg)
+                for text in check_scene(g[0].cfg):
+                    warned.setdefault(text, []).append(g[0].name)
                 if args.calibrate:
                     from solver.running.calibration import empty_tank_config
 
                     empty_tank_config(g[0].cfg)  # a wave that cannot be calibrated: refused before any run
             except ValueError as e:  # solver.ConfigError too: a layout that cannot be built
                 parser.error(f"case {g[0].name}: {e}")
+    for text, names in warned.items():
+        n = len(names) - 1
+        more = f" and {n} more layout{'s' * (n > 1)}" if n else ""
+        print(f"owsc sweep: warning: case {names[0]}{more}: {text}", file=sys.stderr)
     check_backend_arguments(args, parser)
     out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
     command = "owsc sweep " + shlex.join(argv)

@@ -297,3 +297,16 @@ def test_calibrated_sweep_of_runs_too_short_is_refused_before_any_run(tmp_path, 
     with pytest.raises(SystemExit) as exc:
         sweep.main(argv(out, cache, "--calibrate"))
     assert exc.value.code == 2 and "run.duration_s" in capsys.readouterr().err and not out.exists()
+
+
+def test_a_scheme_warning_is_printed_once_before_the_sweep(tmp_path, capsys):
+    """A sweep warns of its settings as owsc run does (here a CFL beyond the checked range), once for all
+    its layouts, before any work: the folder of another sweep is refused after the warning."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("x")
+    with pytest.raises(SystemExit):
+        sweep.main([GRID, "--set", "sph.cfl=0.6", "--device", "cpu", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert err.count("sph.cfl = 0.6 is above 0.4") == 1 and "owsc sweep: warning: case " in err
+    assert "and 1 more layout:" in err  # the tiny grid's two layouts, one line

@@ -16,17 +16,20 @@ def _run(cfg, t_end):
     return sim
 
 
-def test_cfl_far_too_large_is_detected():
+def test_cfl_beyond_the_maps_limit_is_detected():
+    """The knob map's break (benchmarks/RESULTS.md, "CFL"): the dam break diverges at CFL 1.0 (0.079 s at
+    dp 0.005 m, 0.097 s at this dp 0.01 m), in the density band, and the run names the cause and the place."""
     with pytest.raises(SimulationDiverged) as info:
-        _run(dam_break(*SHORT_DAM, "sph.cfl=3.0"), 0.2)
+        _run(dam_break(*SHORT_DAM, "sph.cfl=1.0"), 0.2)
     err = info.value
-    assert err.time_s < 0.2 and err.step > 0
-    assert err.reason  # says what went wrong, and where:
+    assert 0 < err.time_s < 0.2 and err.step > 0
+    assert "density" in err.reason  # says what went wrong, and where:
     assert err.particle >= 0 and err.position_m is not None
 
 
-def test_default_cfl_survives_the_same_scene():
-    sim = _run(dam_break(*SHORT_DAM), 0.2)
+@pytest.mark.parametrize("cfl", [0.2, 0.8])  # the default, and the largest step the map ran through
+def test_cfl_within_the_maps_limit_survives_the_same_scene(cfl):
+    sim = _run(dam_break(*SHORT_DAM, f"sph.cfl={cfl}"), 0.2)
     assert sim.time_s == pytest.approx(0.2)
 
 

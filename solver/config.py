@@ -78,7 +78,7 @@ class SphConfig:
         "before the first force pass (both stages at t^n); in_force_pass = by the step's first force pass, at t^n, "
         "for the second (that first pass uses the previous step's gradient): one neighbour pass fewer a step, "
         "1.25-1.4x on the CPU, its accuracy not yet checked on the converged flap case (benchmarks/RESULTS.md)")
-    cfl: float = spec(0.2, "-", "CFL number of the DualSPHysics time-step criteria (above 0.4 with flaps, or 0.6 without, a run warns: the checked range; benchmarks/RESULTS.md, \"CFL\")", gt=0)
+    cfl: float = spec(0.2, "-", "CFL number of the DualSPHysics time-step criteria (above the range checked in benchmarks/RESULTS.md, \"CFL\", a run warns: solver.core.constants.CFL_CHECKED_MAX, CFL_CHECKED_MAX_FLAPS with flaps)", gt=0)
     integrator: Literal["symplectic", "verlet"] = spec("symplectic", "-", "time integration scheme")
     verlet_euler_every: int = spec(40, "steps", "Verlet: an Euler step every this many steps", ge=1)
     shifting: ShiftingConfig = field(default_factory=ShiftingConfig)

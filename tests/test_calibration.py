@@ -67,6 +67,22 @@ def test_calibrate_iterates_records_and_caches(tmp_path, monkeypatch):
     assert len(runs) == 4  # ... another wave is calibrated afresh
 
 
+def test_calibration_runs_with_the_cases_speed_knobs_and_shares_its_cache_across_them(tmp_path, monkeypatch):
+    seen = []
+
+    def fake_run_case(cfg, out_dir, device=None, **_):
+        seen.append((cfg.run.cpu_threads, cfg.run.block_steps))
+        return {"wave_height_structure_m": cfg.waves.height_m, "wall_time_s": 1.0, "device": "fake"}
+
+    import solver.running.runner as runner
+    monkeypatch.setattr(runner, "run_case", fake_run_case)
+    first = cal.calibrate(load_config(TINY, LONG + ["run.cpu_threads=1", "run.block_steps=8"]), "cpu", tmp_path,
+                          log=lambda s: None)
+    assert seen == [(1, 8)] and not first.cached  # the user's threads, not the default's every core
+    again = cal.calibrate(load_config(TINY, LONG + ["run.cpu_threads=2"]), "cpu", tmp_path, log=lambda s: None)
+    assert again.cached and again.key == first.key and len(seen) == 1
+
+
 def test_calibration_stopped_after_a_run_continues_from_it(tmp_path, monkeypatch):
     """A calibration stopped in its second run (SIGTERM: RunStopped) keeps its first run; called again it
     runs only the second, and ends where an uninterrupted one does."""

@@ -40,6 +40,9 @@ from . import output
 FORMAT = "solver.calibration/1"
 # The scales the iteration may try: from 0.2 to the config's own cap on waves.generation_height_scale.
 SCALE_RANGE = (0.2, next(f.metadata["le"] for f in dataclasses.fields(WavesConfig) if f.name == "generation_height_scale"))
+# The run knobs that change how fast a run goes, not its wave: the calibration runs take the case's, and
+# the cache key leaves them out (a calibration made on 16 threads serves a case on one).
+SPEED_KNOBS = ("block_steps", "cuda_block_dim", "cpu_threads", "cells_per_support")
 
 
 class CalibrationFailed(ValueError):
@@ -74,8 +77,9 @@ def empty_tank_config(cfg: Config) -> Config:
     """The case's resolved tank without flaps: the tank length and dp fixed at the case's, the structure
     gauge where the first flap stands (waves.structure_distance_wavelengths). Everything that does not
     change the empty tank's wave (the flaps, the PTO, the run's output and batch knobs) is set to its
-    default, so every case of one wave, dp and tank shares the calibration. ConfigError where the
-    record cannot hold a measurement (run.duration_s too short) or the flaps are placed by x."""
+    default (the speed knobs too: calibrate() runs with the case's), so every case of one wave, dp and
+    tank shares the calibration. ConfigError where the record cannot hold a measurement (run.duration_s
+    too short) or the flaps are placed by x."""
     from ..scene.build import resolve_wave_scene
 
     if cfg.case != "waves":
@@ -150,6 +154,7 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
             return Calibration(**{k: stored[k] for k in ("factor", "target_height_m", "measured_height_m", "converged",
                                                          "iterations", "key")}, cached=True)
     target = empty.waves.height_m
+    speed = {name: getattr(cfg.run, name) for name in SPEED_KNOBS}
     runs_path = path.with_suffix(".runs.json")  # the runs of a calibration not finished yet
     iterations = json.loads(runs_path.read_text())["iterations"] if runs_path.is_file() else []
     if iterations:
@@ -158,7 +163,7 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
     scale = next_scale(iterations, target) if iterations else 1.0
     for k in range(len(iterations), 0 if done else max_iterations):
         run_cfg = dataclasses.replace(empty, waves=dataclasses.replace(empty.waves, generation_height_scale=scale),
-                                      run=dataclasses.replace(empty.run, progress=False))
+                                      run=dataclasses.replace(empty.run, progress=False, **speed))
         with tempfile.TemporaryDirectory(prefix="owsc-calibration-") as tmp:
             try:
                 summary = run_case(run_cfg, Path(tmp) / "run", device=device)

@@ -5,6 +5,8 @@
 #   bash benchmarks/gpu_flap_variants.sh OUTDIR HDP "base: ifp:sph.density_gradient=in_force_pass ..." [BUDGET_S]
 # HDP is 10, 15, 20, 28.5 or 36.75 (benchmarks/results/gpu_flap_wc4_seal/sized_hdpHDP/config.yaml);
 # each variant is TAG:KEY=VALUE[,KEY=VALUE...]; one is not started once BUDGET_S (default 400) have passed.
+# Those configs were resolved with the earlier scheme (alpha 0.003, coef_h 1.3, threshold 1.5); configs/paper's
+# wave scheme is the variant "wave:sph.alpha_visc=0,sph.coef_h=1.6,sph.shifting.free_surface_threshold=1.9".
 set -uo pipefail
 o=${1:?output folder}; hdp=${2:?H/dp}; variants=${3:?variants}; budget=${4:-400}
 export PYTHONUNBUFFERED=1

@@ -46,7 +46,7 @@ class TankConfig:
 class ShiftingConfig:
     enabled: bool = spec(True, "-", "particle shifting (Lind et al. 2012, DualSPHysics form)")
     coefficient: float = spec(-2.0, "-", "A in dr = A h |v| dt grad(C); negative pushes particles down the concentration gradient", lt=0)
-    free_surface_threshold: float = spec(1.5, "-", "particles with div(r) below this are treated as free surface and not shifted; 1.9 also leaves the band just below the surface unshifted, which halves the standing wave's loss (an option until checked on the converged flap case: benchmarks/RESULTS.md)", gt=0, lt=2)
+    free_surface_threshold: float = spec(1.5, "-", "particles with div(r) below this are treated as free surface and not shifted; 1.9 also leaves the band just below the surface unshifted, which halves the standing wave's loss (configs/paper uses 1.9: benchmarks/RESULTS.md)", gt=0, lt=2)
 
 
 @dataclass
@@ -54,12 +54,11 @@ class SphConfig:
     dp: float = spec(0.01, "m", "initial particle spacing", gt=0)
     coef_h: float = spec(1.3, "-", "smoothing length h = coef_h * sqrt(2) * dp (1.2 lets a square lattice rearrange in "
                          "still water; 1.6, with extrapolated walls and shifting threshold 1.9, puts the standing wave's "
-                         "period within 0.12 % of theory, an option until checked on the converged flap case: "
-                         "benchmarks/RESULTS.md)", ge=0.8, le=2.0)
+                         "period within 0.12 % of theory; configs/paper uses 1.6: benchmarks/RESULTS.md)", ge=0.8, le=2.0)
     coef_sound: float = spec(10.0, "-", "c0 = coef_sound * sqrt(g * water_depth_m)", gt=0)
     rho0_kg_m3: float = spec(RHO0_KG_M3, "kg/m^3", "reference density", gt=0)
     gravity_m_s2: float = spec(GRAVITY_M_S2, "m/s^2", "gravitational acceleration (acts along -z)", ge=0)
-    alpha_visc: float = spec(0.01, "-", "Monaghan artificial viscosity coefficient", ge=0)
+    alpha_visc: float = spec(0.01, "-", "Monaghan artificial viscosity coefficient (configs/paper uses 0: the waves lose less and the flap converges sooner, benchmarks/RESULTS.md)", ge=0)
     visco_bound_factor: float = spec(1.0, "-", "multiplies the artificial viscosity between fluid and boundary particles (DualSPHysics' ViscoBoundFactor; 0 = no viscous friction from walls, bed and bodies)", ge=0)
     boundary_density: Literal["continuity", "extrapolated"] = spec(
         "continuity", "-",

@@ -37,3 +37,12 @@ def test_unknown_variant_is_refused_by_name(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         knob_map.main(["--case", "dam-break", "--out", str(tmp_path), "--only", "cfl-9"])
     assert exc.value.code == 2 and "cfl-9" in capsys.readouterr().err
+
+
+def test_a_variant_that_is_the_baseline_is_skipped_with_a_note(tmp_path, capsys):
+    # The dam break already runs with alpha 0.01 (the solver's default), so "alpha-0.01" is its baseline.
+    out = tmp_path / "same"
+    assert knob_map.main(["--case", "dam-break", "--dp", "0.02", "--device", "cpu", "--set", "run.duration_s=0.01",
+                          "--out", str(out), "--only", "alpha-0.01"]) == 0
+    assert "skipped, the same config as the baseline: alpha-0.01" in capsys.readouterr().out
+    assert not (out / "alpha-0.01").exists()

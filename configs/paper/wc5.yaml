@@ -4,7 +4,13 @@
 # Duration = ramp (2 T) + travel to the structure (2 L / c_g) + 2 T settling + 5 T measured.
 case: waves
 sph:
-  alpha_visc: 0.003    # wave decay over 1.5 L: 4.6 % at the paper's 0.01, 1.9 % at 0.003 (benchmarks/RESULTS.md)
+  # The paper cases' scheme (benchmarks/RESULTS.md, "The new scheme on the GPU"): on the WC4 case at
+  # H/dp 15 the wave loses 0.14 % of its height a wavelength (about 2 % with alpha 0.003 and coef_h 1.3)
+  # and the flap's power is within 0.8 % of H/dp 20's (the old scheme: 7.7 %).
+  alpha_visc: 0.0                # no artificial viscosity: density diffusion keeps the pressure smooth
+  coef_h: 1.6                    # h = 2.26 dp: the standing wave's period within 0.12 % (1.3: 0.5-0.7 % fast)
+  shifting:
+    free_surface_threshold: 1.9  # the band just below the surface is not shifted: half the wave's loss
 tank:
   water_depth_m: 0.538
 waves:

@@ -1,15 +1,16 @@
 """The speed-accuracy-stability map: one case run over the solver's knobs, one knob moved at a time.
 
     python benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out OUT [--only NAME ...]
-        [--max-wall-s 540] [--reference-power-w 16.0 --reference-theta-rad 0.339]
+        [--max-wall-s 540] [--reference-power-w 18.65 --reference-theta-rad 0.375]
     python benchmarks/knob_map.py --case dam-break --dp 0.01 --device cuda --out OUT
     python benchmarks/knob_map.py --case standing-wave --dp 0.0125 --device cpu --out OUT
     python benchmarks/knob_map.py --case flap --out OUT --plot-only
 
 ``flap``: the WC4 single-flap case of the convergence series (configs/paper/wc4.yaml, one
 rectangular flap, nu = 20, sealed hinge, sized tank) at ``--hdp``; each variant's error is that of
-its mean absorbed power P_e and detrended angle amplitude against the converged estimate (defaults:
-16.0 W/m and 0.339 rad, benchmarks/RESULTS.md, "the run-to-run band"). ``dam-break``: the 2:1
+its mean absorbed power P_e and detrended angle amplitude against the converged estimate of the paper
+configs' wave scheme (defaults: 18.65 W/m and 0.375 rad, its H/dp 20 run, benchmarks/RESULTS.md, "The new
+scheme on the GPU"; the earlier scheme's were 16.0 W/m and 0.339 rad). ``dam-break``: the 2:1
 column of configs/validation/dam_break.yaml at ``--dp``; its error is the largest relative error of
 the surge front against Martin & Moyce (1952). ``standing-wave``: the closed tank of
 configs/validation/standing_wave.yaml at ``--dp``; its error is that of the period against linear
@@ -17,7 +18,8 @@ theory, and its loss per period is kept beside it (issue 23). Each variant (``VA
 integrator, density-diffusion variant and delta, shifting, artificial viscosity, kernel size, H/dp,
 the scene's lengths in wavelengths, the neighbour-cell size) is an ordinary `owsc run` folder
 OUT/<variant>/: a finished one is never repeated, an interrupted one resumes from its checkpoint, so
-the map can be spread over several device calls of at most 10 minutes. A diverged variant is kept
+the map can be spread over several device calls of at most 10 minutes. A variant whose config is the
+baseline's (``alpha-0`` on the paper configs, which already use alpha 0) is skipped with a note. A diverged variant is kept
 with its cause, time and place and charted as a failure, never as numbers.
 
 Writes OUT/results.csv and OUT/knob_map.png (error against wall time, failures marked).
@@ -59,6 +61,10 @@ FLAP_ONLY = [
     ("paddle-to-flap-1L", ["waves.structure_distance_wavelengths=1.0"]),
     ("flap-to-damping-0.5L", ["waves.structure_to_damping_wavelengths=0.5"]),
     ("damping-1L", ["waves.damping_length_wavelengths=1.0"]), ("damping-0.75L", ["waves.damping_length_wavelengths=0.75"]),
+    # the paper configs' wave scheme undone one part at a time, then whole
+    ("alpha-0.003", ["sph.alpha_visc=0.003"]), ("coef_h-1.3", ["sph.coef_h=1.3"]),
+    ("shifting-fs-1.5", ["sph.shifting.free_surface_threshold=1.5"]),
+    ("earlier-scheme", ["sph.alpha_visc=0.003", "sph.coef_h=1.3", "sph.shifting.free_surface_threshold=1.5"]),
 ]
 VARIANTS = {"flap": COMMON + FLAP_ONLY, "dam-break": COMMON, "standing-wave": COMMON}
 
@@ -80,7 +86,11 @@ def run_map(case: str, names: list[str], hdp: float, dp: float, device: str | No
     def config(name):
         return lambda: load_config(path, overrides + variants[name] + ["run.progress=false", "run.checkpoint_every_s=60"])
 
-    run_folders(((out / name, config(name)) for name in names), device, max_wall_s)
+    baseline = config("baseline")()
+    same = [n for n in names if n != "baseline" and config(n)() == baseline]
+    if same:
+        print(f"skipped, the same config as the baseline: {', '.join(same)}")
+    run_folders(((out / name, config(name)) for name in names if name not in same), device, max_wall_s)
 
 
 def row_of(case: str, name: str, folder: Path, reference: dict) -> dict:
@@ -154,8 +164,8 @@ def main(argv=None) -> int:
     ap.add_argument("--device", default=None)
     ap.add_argument("--out", required=True)
     ap.add_argument("--max-wall-s", type=float, default=math.inf, help="start no new run after this many seconds")
-    ap.add_argument("--reference-power-w", type=float, default=16.0)
-    ap.add_argument("--reference-theta-rad", type=float, default=0.339)
+    ap.add_argument("--reference-power-w", type=float, default=18.65)
+    ap.add_argument("--reference-theta-rad", type=float, default=0.375)
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="applied to every variant")
     ap.add_argument("--plot-only", action="store_true")
     a = ap.parse_args(argv)

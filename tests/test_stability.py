@@ -71,3 +71,25 @@ def test_particle_leaving_the_domain_is_detected():
     with pytest.raises(SimulationDiverged) as info:
         _run(cfg, 0.6)
     assert "left the domain" in info.value.reason
+
+
+def test_fluid_inside_a_wall_is_detected():
+    """The failure of extrapolated walls on the WC4 flap case (benchmarks/RESULTS.md, "The flap with
+    extrapolated walls and the wave scheme"): a fluid particle pushed through the paddle-bed corner, one dp
+    under the bed's face at t = 4.07 s. No CPU-sized scene reproduces it (the tiny flap scene runs 8 s with
+    those walls), so the wall check is tested on its own: the still tank's corner particle, moved 1.5 dp
+    into the bed, stops the run at its first step with the cause, the particle and the place."""
+    import numpy as np
+
+    from solver.core.constants import KIND_FLUID
+
+    scene = build_scene(hydrostatic())
+    layout, dp = scene.layout, scene.config.sph.dp
+    fluid = np.flatnonzero(layout.kind == KIND_FLUID)
+    corner = fluid[np.argmin(layout.pos[fluid, 1] + 1e-3 * layout.pos[fluid, 0])]  # lowest row, first column
+    layout.pos[corner, 1] = -1.5 * dp
+    with pytest.raises(SimulationDiverged) as info:
+        Simulator(scene, "cpu").advance_to(0.01)
+    err = info.value
+    assert "through a wall" in err.reason
+    assert err.particle == corner and err.position_m[1] < -dp

@@ -5,10 +5,10 @@ extrapolated walls and the wave scheme").
     owsc run CONFIG --set "run.vtk_times_s=[3.0,3.6,3.9,4.0,4.05]" ... --out RUN
     python benchmarks/hinge_corner.py RUN [HALF_WIDTH_M]
 
-Per snapshot: the fluid particles within HALF_WIDTH_M (default 0.12 m) of the hinge (x = 0) and below
-z = 0.06 m, the lowest of them and the six nearest the paddle side (x, z in m, pressure in Pa, density in
+Per snapshot: the fluid particles within HALF_WIDTH_M (default 0.12 m) of the hinge (tank.x0_m and
+paddle.hinge_z_m of RUN/config.yaml) and less than 0.06 m above it, the lowest of them and the six nearest the paddle side (x, z in m, pressure in Pa, density in
 kg/m^3); the paddle's four lowest particles; and the pressure of the fixed boundary's particles within
-0.06 m of the hinge (the bed's top layers).
+0.06 m of the hinge and less than 0.03 m below it (the bed's top layers).
 """
 
 import sys
@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from solver.config import load_config
 from solver.core.constants import KIND_FLUID, KIND_MOVING, KIND_WALL
 from solver.running.vtk import read_particles_vtk
 
@@ -28,10 +29,14 @@ def main(argv=None):
     files = sorted(run.glob("vtk/particles_t*.vtk"))
     if not files:
         raise SystemExit(f"hinge_corner: no vtk/particles_t*.vtk in {run} (run with --set run.vtk_times_s=[...])")
+    cfg = load_config(run / "config.yaml")
+    hinge = np.array([cfg.tank.x0_m, cfg.paddle.hinge_z_m])
     for f in files:
         d = read_particles_vtk(f)
-        pos, kind, press, rho = (np.asarray(d[k]) for k in ("pos", "kind", "pressure", "density"))
-        near = (np.abs(pos[:, 0]) < half) & (pos[:, 1] < 0.06)
+        kind, press, rho = (np.asarray(d[k]) for k in ("kind", "pressure", "density"))
+        pos = np.asarray(d["pos"])
+        rel = pos - hinge
+        near = (np.abs(rel[:, 0]) < half) & (rel[:, 1] < 0.06)
         fl = np.flatnonzero(near & (kind == KIND_FLUID))
         low = fl[np.argmin(pos[fl, 1])]
         print(f"{f.name}: {fl.size} fluid particles near the hinge; lowest at x {pos[low, 0]:.4f}, z {pos[low, 1]:.4f} m")
@@ -40,7 +45,7 @@ def main(argv=None):
         pad = np.flatnonzero(near & (kind == KIND_MOVING))
         for i in pad[np.argsort(pos[pad, 1])][:4]:
             print(f"   paddle  x {pos[i, 0]:8.4f}  z {pos[i, 1]:8.4f}")
-        bed = np.flatnonzero((kind == KIND_WALL) & (np.abs(pos[:, 0]) < 0.06) & (pos[:, 1] > -0.03))
+        bed = np.flatnonzero((kind == KIND_WALL) & (np.abs(rel[:, 0]) < 0.06) & (rel[:, 1] > -0.03))
         for i in bed[np.lexsort((pos[bed, 1], pos[bed, 0]))]:
             print(f"   bed     x {pos[i, 0]:8.4f}  z {pos[i, 1]:8.4f}  p {press[i]:6.0f}")
 

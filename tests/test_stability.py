@@ -1,7 +1,9 @@
 """Where the scheme breaks, the break is detected; the default settings survive the same scenes."""
 
+import numpy as np
 import pytest
 
+from solver.core.constants import KIND_FLUID
 from solver.errors import SimulationDiverged
 from solver.core.simulator import Simulator
 from solver.scene.build import build_scene
@@ -79,10 +81,6 @@ def test_fluid_inside_a_wall_is_detected():
     under the bed's face at t = 4.07 s. No CPU-sized scene reproduces it (the tiny flap scene runs 8 s with
     those walls), so the wall check is tested on its own: the still tank's corner particle, moved 1.5 dp
     into the bed, stops the run at its first step with the cause, the particle and the place."""
-    import numpy as np
-
-    from solver.core.constants import KIND_FLUID
-
     scene = build_scene(hydrostatic())
     layout, dp = scene.layout, scene.config.sph.dp
     fluid = np.flatnonzero(layout.kind == KIND_FLUID)

@@ -91,6 +91,7 @@ class PaddleConfig:
     phase_rad: float = spec(0.0, "rad", "phase of the sine")
     ramp_s: float = spec(0.0, "s", "duration of the smooth start ramp", ge=0)
     hinge_z_m: float = spec(0.0, "m", "flap hinge height above the bed", ge=0)
+    hinge_seal: bool = spec(False, "-", "flap paddle hinged on the bed: it also owns the bed's half-disc below the hinge (radius 2 dp), so tipping forward opens no wedge under its back that fluid can reach (with sph.boundary_density = extrapolated the fluid left through the bed there: benchmarks/RESULTS.md); false = the layout of the runs recorded before it")
 
 
 @dataclass
@@ -256,6 +257,9 @@ class Config:
             raise ConfigError("flaps.inertia_hinge_kg_m2", "must exceed inertia_centre_kg_m2 (parallel-axis theorem)")
         if self.paddle.kind == "flap" and self.paddle.hinge_z_m >= t.height_m:
             raise ConfigError("paddle.hinge_z_m", "hinge lies above the tank walls")
+        if self.paddle.hinge_seal and self.paddle.hinge_z_m > 0:
+            raise ConfigError("paddle.hinge_seal", "the seal is a half-disc of the bed: it needs a paddle hinged on the "
+                                                   f"bed (paddle.hinge_z_m = 0, not {self.paddle.hinge_z_m:g})")
         return self
 
     def to_dict(self) -> dict:

@@ -19,6 +19,9 @@ from ..core.layout import BodyLayout, TankLayout, hydrostatic_density
 from ..errors import ConfigError
 
 
+PADDLE_SEAL_RADIUS_DP = 2.0  # paddle.hinge_seal: radius of the half-disc below the hinge, in particle spacings
+
+
 def wall_layers_for(cfg: Config) -> int:
     """Enough layers that a fluid particle at the wall sees a full kernel support of boundary."""
     if cfg.tank.wall_layers is not None:
@@ -83,6 +86,21 @@ def flap_hinges_m(cfg: Config, wave_scene=None) -> list[float]:
     return [x0 + x for x in snapped]
 
 
+def paddle_seal_mask(points: np.ndarray, hinge_m: tuple[float, float], radius_m: float) -> np.ndarray:
+    """Bed points in the half-disc below a flap paddle's hinge (paddle.hinge_seal).
+
+    The paddle is the left wall above a hinge on the bed face, turning about its own face. Tipped
+    forward by theta, its bottom face lifts r sin(theta) above the bed at r behind the hinge, and
+    fluid at the hinge flows into that wedge (with extrapolated walls, out through the bed:
+    benchmarks/RESULTS.md). When the paddle also owns this half-disc, moving and fixed particles
+    meet only on its arc, round the hinge, so turning opens no gap there: the wedge behind is shut
+    off from the fluid, and the disc's top in front of the hinge rocks with the paddle as an open
+    dimple or bump r sin(theta) deep.
+    """
+    rx, rz = points[:, 0] - hinge_m[0], points[:, 1] - hinge_m[1]
+    return (rz < 0) & (np.hypot(rx, rz) <= radius_m * (1 + 1e-9))
+
+
 def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     """Particles of one tank; ``wave_scene`` (solver.flume.wave_scene.WaveScene) sets paddle harmonics and damping."""
     t, dp = cfg.tank, cfg.sph.dp
@@ -108,6 +126,7 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
     pd = cfg.paddle
     bodies: list[BodyLayout] = []
     left_kind = np.full(len(left), KIND_WALL, np.int32)
+    bed_kind = np.full(len(bed), KIND_WALL, np.int32)
     excursion = paddle_excursion_m(cfg, wave_scene)
     if pd.kind != "none":
         amps, omegas = [pd.amplitude], [2.0 * math.pi / pd.period_s]
@@ -121,12 +140,13 @@ def build_tank(cfg: Config, wave_scene=None) -> TankLayout:
         else:
             moving = left[:, 1] >= pd.hinge_z_m
             bodies.append(BodyLayout(MOTION_FLAP, (x0, pd.hinge_z_m), amps, omegas, phases, pd.ramp_s))
+            if pd.hinge_seal:
+                bed_kind[paddle_seal_mask(bed, (x0, pd.hinge_z_m), PADDLE_SEAL_RADIUS_DP * dp)] = KIND_MOVING
         left_kind[moving] = KIND_MOVING
 
     parts = [fluid, bed, left, right]
-    kinds = [np.full(len(fluid), KIND_FLUID, np.int32), np.full(len(bed), KIND_WALL, np.int32), left_kind,
-             np.full(len(right), KIND_WALL, np.int32)]
-    owners = [np.full(len(fluid), -1, np.int32), np.full(len(bed), -1, np.int32),
+    kinds = [np.full(len(fluid), KIND_FLUID, np.int32), bed_kind, left_kind, np.full(len(right), KIND_WALL, np.int32)]
+    owners = [np.full(len(fluid), -1, np.int32), np.where(bed_kind == KIND_MOVING, 0, -1).astype(np.int32),
               np.where(left_kind == KIND_MOVING, 0, -1).astype(np.int32), np.full(len(right), -1, np.int32)]
     if cfg.flaps.count:
         props = flaps.properties(cfg.flaps)

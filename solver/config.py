@@ -257,6 +257,9 @@ class Config:
             raise ConfigError("flaps.inertia_hinge_kg_m2", "must exceed inertia_centre_kg_m2 (parallel-axis theorem)")
         if self.paddle.kind == "flap" and self.paddle.hinge_z_m >= t.height_m:
             raise ConfigError("paddle.hinge_z_m", "hinge lies above the tank walls")
+        paddle = self.waves.paddle if self.case == "waves" else self.paddle.kind  # a wave scene sets paddle.kind
+        if self.paddle.hinge_seal and paddle != "flap":
+            raise ConfigError("paddle.hinge_seal", f"the seal is part of a flap paddle; this scene's paddle is {paddle!r}")
         if self.paddle.hinge_seal and self.paddle.hinge_z_m > 0:
             raise ConfigError("paddle.hinge_seal", "the seal is a half-disc of the bed: it needs a paddle hinged on the "
                                                    f"bed (paddle.hinge_z_m = 0, not {self.paddle.hinge_z_m:g})")

@@ -71,6 +71,8 @@ def test_hinge_seal_is_the_bed_half_disc_below_the_hinge():
     assert changed.sum() == 6  # lattice points (i + 1/2, k + 1/2) dp within 2 dp of the hinge, below it
 
 
-def test_hinge_seal_needs_a_hinge_on_the_bed():
+@pytest.mark.parametrize("extra", [["paddle.hinge_z_m=0.05"], ["paddle.kind=piston"], ["paddle.kind=none"],
+                                   ["case=waves", "waves.paddle=piston"]])
+def test_hinge_seal_needs_a_flap_paddle_hinged_on_the_bed(extra):
     with pytest.raises(ConfigError, match="paddle.hinge_seal"):
-        load_config(None, PADDLE + ["paddle.hinge_seal=true", "paddle.hinge_z_m=0.05"])
+        load_config(None, PADDLE + ["paddle.hinge_seal=true"] + extra)

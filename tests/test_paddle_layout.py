@@ -67,7 +67,7 @@ def test_hinge_seal_is_the_bed_half_disc_below_the_hinge():
     changed = (plain.kind != sealed.kind)
     r = np.hypot(plain.pos[changed, 0] - cfg.tank.x0_m, plain.pos[changed, 1])
     assert np.all(sealed.kind[changed] == KIND_MOVING) and np.all(sealed.body_of[changed] == 0)
-    assert np.all(plain.pos[changed, 1] < 0) and r.max() <= PADDLE_SEAL_RADIUS_DP * cfg.sph.dp * (1 + 1e-9)
+    assert np.all(plain.pos[changed, 1] < 0) and r.max() <= PADDLE_SEAL_RADIUS_DP * cfg.sph.dp * (1 + flaps.EDGE_TOLERANCE)
     assert changed.sum() == 6  # lattice points (i + 1/2, k + 1/2) dp within 2 dp of the hinge, below it
 
 

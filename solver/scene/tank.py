@@ -98,7 +98,7 @@ def paddle_seal_mask(points: np.ndarray, hinge_m: tuple[float, float], radius_m:
     dimple or bump r sin(theta) deep.
     """
     rx, rz = points[:, 0] - hinge_m[0], points[:, 1] - hinge_m[1]
-    return (rz < 0) & (np.hypot(rx, rz) <= radius_m * (1 + 1e-9))
+    return (rz < 0) & (np.hypot(rx, rz) <= radius_m * (1 + flaps.EDGE_TOLERANCE))
 
 
 def build_tank(cfg: Config, wave_scene=None) -> TankLayout:

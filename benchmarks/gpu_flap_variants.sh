@@ -6,7 +6,7 @@
 # HDP is 10, 15, 20, 28.5 or 36.75 (benchmarks/results/gpu_flap_wc4_seal/sized_hdpHDP/config.yaml);
 # each variant is TAG:KEY=VALUE[,KEY=VALUE...]; one is not started once BUDGET_S (default 400) have passed.
 # The run folders (OUTDIR/runs/TAG, without their particle snapshots) are also packed into OUTDIR/runs.tgz
-# without their timeseries, which go into OUTDIR/timeseries.tgz: a device call returns files at most two
+# without their timeseries (which go into OUTDIR/timeseries.tgz) and VTK snapshots (40 MB for eight runs): a device call returns files at most two
 # folders below $OUT and of limited size (three H/dp 15 runs with their timeseries were too large), so with
 # OUTDIR=$OUT/NAME the summaries come back, and the timeseries where they fit.
 # Those configs were resolved with the earlier scheme (alpha 0.003, coef_h 1.3, threshold 1.5); configs/paper's
@@ -27,5 +27,5 @@ for v in $variants; do
   python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print('particles', s.get('particles'), 'steps', s['steps'], 'wall', round(s['wall_time_s'],1), 'P_e', s.get('mean_power_w'), 'theta', s.get('theta_amplitude_rad'), 'diverged', s.get('diverged'), s.get('divergence'))" $o/runs/$tag/summary.json
   rm -f $o/runs/$tag/particles_final.npz $o/runs/$tag/checkpoint.npz
 done
-tar czf $o/runs.tgz --exclude=timeseries.csv -C $o runs
+tar czf $o/runs.tgz --exclude=timeseries.csv --exclude=vtk -C $o runs
 tar czf $o/timeseries.tgz -C $o $(cd $o && ls runs/*/timeseries.csv 2>/dev/null)

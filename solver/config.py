@@ -35,7 +35,7 @@ def spec(default, unit: str = "-", doc: str = "", *, gt=None, ge=None, le=None, 
 @dataclass
 class TankConfig:
     length_m: float = spec(1.0, "m", "inner length of the tank (wall face to wall face)", gt=0)
-    height_m: float = spec(0.6, "m", "height of the side walls; particles above it have left the domain", gt=0)
+    height_m: float = spec(0.6, "m", "height of the side walls; particles above it have left the domain (a wave scene raises it to the still water plus 4 wave heights: solver.flume.wave_scene.WALL_FREEBOARD_WAVE_HEIGHTS)", gt=0)
     water_depth_m: float = spec(0.3, "m", "still-water depth (dam break: column height)", gt=0)
     water_length_m: float | None = spec(None, "m", "length of the water body from the left wall; null = the whole tank", gt=0)
     x0_m: float = spec(0.0, "m", "x of the left wall face (tests position precision far from the origin)")

@@ -132,13 +132,29 @@ def test_a_far_flap_that_grows_the_sized_tank_is_warned():
 
 def test_a_cfl_beyond_the_checked_range_is_warned():
     """Up to CFL 0.6 the standing wave keeps its period and loss; at 0.8 its loss doubles and at 1.0 it
-    diverges; the WC4 flap keeps its power at 0.4 and diverges at 0.6 (benchmarks/RESULTS.md, "CFL").
+    diverges; the WC4 flap keeps its power at 0.4 and diverges at 0.6 (benchmarks/RESULTS.md, "CFL"), and
+    with extrapolated walls keeps it at 0.2 and diverges at 0.4.
     Beyond the checked range a run is allowed, with a warning naming the field."""
     standing = str(ROOT / "configs/validation/standing_wave.yaml")
     assert not any("sph.cfl" in w for w in check_scene(load_config(standing, ["sph.cfl=0.6"])))
     assert any("sph.cfl = 0.8 is above 0.6" in w for w in check_scene(load_config(standing, ["sph.cfl=0.8"])))
     assert not any("sph.cfl" in w for w in check_scene(load_config(TINY, ["sph.cfl=0.4"])))
     assert any("sph.cfl = 0.6 is above 0.4" in w for w in check_scene(load_config(TINY, ["sph.cfl=0.6"])))
+    # with extrapolated walls the flap diverges at 0.4 (H100 knob map), so the checked range ends at 0.2
+    ex = ["sph.boundary_density=extrapolated", "paddle.hinge_seal=true"]
+    assert not any("sph.cfl" in w for w in check_scene(load_config(TINY, ex + ["sph.cfl=0.2"])))
+    assert any("sph.cfl = 0.4 is above 0.2" in w and "extrapolated" in w
+               for w in check_scene(load_config(TINY, ex + ["sph.cfl=0.4"])))
+
+
+def test_verlet_without_artificial_viscosity_is_warned():
+    """The flap knob map with the paper configs' wave scheme (benchmarks/RESULTS.md, "The knob map with
+    the wave scheme"): Verlet with alpha 0 and coef_h 1.6 diverges at 0.5-0.8 s on the WC4 flap at H/dp 15,
+    DBC or extrapolated walls, so such a config is warned before it runs; with alpha 0.003 it ran."""
+    scheme = ["sph.alpha_visc=0", "sph.coef_h=1.6", "sph.integrator=verlet"]
+    assert any("sph.integrator = verlet with sph.alpha_visc = 0" in w for w in check_scene(load_config(TINY, scheme)))
+    assert not any("verlet" in w for w in check_scene(load_config(TINY, scheme + ["sph.alpha_visc=0.003"])))
+    assert not any("verlet" in w for w in check_scene(load_config(TINY, scheme[:2])))
 
 
 # ------------------------------------------------------------------ no empty run folder (item 8)

@@ -38,6 +38,9 @@ EOS_GAMMA_F = 7.0  # the same, as the float the kernels divide by
 # and diverges at 0.6, at the flap's top.
 CFL_CHECKED_MAX = 0.6
 CFL_CHECKED_MAX_FLAPS = 0.4
+# With extrapolated walls (sph.boundary_density = extrapolated) the WC4 flap with the wave scheme keeps
+# its answers at 0.2 and diverges at 0.4, at the flap's face (DBC walls: -0.9 % at 0.4), H100 knob map.
+CFL_CHECKED_MAX_FLAPS_EXTRAPOLATED = 0.2
 
 # Smoothing length h = coef_h sqrt(2) dp; the kernel support (and the cell size) is 2h.
 H_PER_COEF_DP = math.sqrt(2.0)

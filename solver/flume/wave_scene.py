@@ -23,6 +23,10 @@ from .wavemaker import second_order_stroke
 EXPERIMENT_TANK_LENGTH_M = 16.7  # Wei et al. (2016) flume
 MIN_WAVELENGTH_DP = 10  # fewer particle spacings per wavelength resolve no wave
 MIN_HEIGHT_DP = 2  # below this a warning: the tiny smoke scene (configs/tiny) sits at 2
+# The side walls stand this many wave heights above the still water (or tank.height_m, if higher): a particle
+# above them has left the domain. At 3 H the WC4 flap's spray at nu = 80 reached the wall top (0.895 m against
+# 0.889 m) and stopped the H/dp 15 sweep's run (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15").
+WALL_FREEBOARD_WAVE_HEIGHTS = 4.0
 
 
 @dataclass
@@ -182,7 +186,7 @@ def size_wave_scene(cfg: Config) -> tuple[Config, WaveScene]:
     if w.generation_height_scale != 1.0:
         generation += f"; designed for {w.generation_height_scale:.4g} x the target height (calibrated)"
     warnings_list = list(validity.warnings) + notes
-    height = max(cfg.tank.height_m, d + 3 * H)
+    height = max(cfg.tank.height_m, d + WALL_FREEBOARD_WAVE_HEIGHTS * H)
     resolved = _replace(
         cfg,
         tank={"length_m": length, "height_m": height, "water_length_m": None},

@@ -13,7 +13,7 @@ import yaml
 
 from ..cases import CASES
 from ..config import Config
-from ..core.constants import CFL_CHECKED_MAX, CFL_CHECKED_MAX_FLAPS
+from ..core.constants import CFL_CHECKED_MAX, CFL_CHECKED_MAX_FLAPS, CFL_CHECKED_MAX_FLAPS_EXTRAPOLATED
 from ..errors import RunStopped, SimulationDiverged
 from . import output
 
@@ -29,14 +29,24 @@ CHECKPOINT = "checkpoint.npz"
 
 
 def scheme_warnings(cfg: Config) -> list[str]:
-    """Warnings about the scheme's settings themselves (not the scene): a CFL beyond the checked range."""
-    if cfg.flaps.count and cfg.sph.cfl > CFL_CHECKED_MAX_FLAPS:
-        return [f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX_FLAPS:g}, the largest a flap's answers were "
-                "checked at: the WC4 flap diverges at 0.6 (benchmarks/RESULTS.md)"]
-    if cfg.sph.cfl > CFL_CHECKED_MAX:
-        return [f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX:g}, the largest the answers were checked at: "
-                "the standing wave's loss doubles at 0.8 and it diverges at 1.0 (benchmarks/RESULTS.md)"]
-    return []
+    """Warnings about the scheme's settings themselves (not the scene): a CFL beyond the checked range,
+    a combination known to diverge."""
+    out = []
+    if cfg.sph.integrator == "verlet" and cfg.sph.alpha_visc == 0 and cfg.sph.coef_h > 1.5:
+        out.append(f"sph.integrator = verlet with sph.alpha_visc = 0 and sph.coef_h = {cfg.sph.coef_h:g} diverged "
+                   "within a second on the WC4 flap at H/dp 15 (0.5-0.8 s, DBC and extrapolated walls: "
+                   "benchmarks/RESULTS.md); the symplectic integrator or alpha_visc > 0 runs it")
+    if cfg.flaps.count and cfg.sph.boundary_density == "extrapolated" and cfg.sph.cfl > CFL_CHECKED_MAX_FLAPS_EXTRAPOLATED:
+        out.append(f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX_FLAPS_EXTRAPOLATED:g}, the largest a flap's "
+                   "answers were checked at with sph.boundary_density = extrapolated: the WC4 flap diverges at 0.4 "
+                   "(benchmarks/RESULTS.md)")
+    elif cfg.flaps.count and cfg.sph.cfl > CFL_CHECKED_MAX_FLAPS:
+        out.append(f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX_FLAPS:g}, the largest a flap's answers were "
+                   "checked at: the WC4 flap diverges at 0.6 (benchmarks/RESULTS.md)")
+    elif cfg.sph.cfl > CFL_CHECKED_MAX:
+        out.append(f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX:g}, the largest the answers were checked at: "
+                   "the standing wave's loss doubles at 0.8 and it diverges at 1.0 (benchmarks/RESULTS.md)")
+    return out
 
 
 def check_scene(cfg: Config) -> list[str]:

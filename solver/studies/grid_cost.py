@@ -1,0 +1,121 @@
+"""What a case grid would cost on one GPU, projected from one measured case.
+
+    python benchmarks/grid_cost.py configs/paper/grid.yaml [--cfl 0.4] [--out TABLE.csv]
+
+Each batch of the grid (the cases that differ only in their damping, as ``owsc sweep`` groups them) is
+laid out without being stepped, for its particles per tank. Its steps are the measured case's, scaled by
+its simulated time over the sound bound of its time step, CFL h / c0, which sets the step of these scenes
+(the measured case's steps over that bound give the factor that the force and viscous bounds add). A tank's
+seconds in a batch then go with particles x steps at the measured case's rate, and each batch adds its
+calibration: ``--calibration-runs`` runs of its empty tank, alone, at the measured calibration's rate, once
+for the batches that share that tank (the four shapes of a layout).
+
+The defaults are the measured WC4 case (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15"):
+rectangular single flap, H/dp 15, DBC walls, one H100: 81,081 particles, 106,970 steps, 25.28 s a tank in
+the batch of six dampings, 44.5 s a calibration run (the walls then stood 3 H above the still water; at 4 H
+the same tank has 81,231 particles). The projection is no measurement: it assumes every
+case steps at that case's rate per particle-step, which larger batches and tanks beat and smaller ones miss.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from collections import OrderedDict
+from pathlib import Path
+
+from ..config import load_config
+from ..core.constants import smoothing_length, sound_speed_m_s
+from ..running import output
+from ..running.grid import GridRun, expand_grid
+from ..scene.build import build_scene
+
+REFERENCE_CASE = "configs/paper/wc4.yaml", ("flaps.count=1", "flaps.shape=rectangular", "pto.damping=20")
+REFERENCE_PARTICLES = 81_081
+REFERENCE_STEPS = 106_970
+REFERENCE_TANK_S = 25.28  # GPU seconds a tank, six tanks in one batch (H100)
+REFERENCE_CALIBRATION_RUN_S = 44.5  # GPU seconds of one empty-tank run, alone (H100)
+
+
+def sound_bound_steps(cfg, cfl: float | None = None) -> float:
+    """Simulated time over the time step's sound bound CFL h / c0 of a resolved config."""
+    s = cfg.sph
+    dt = (cfl or s.cfl) * smoothing_length(s.dp, s.coef_h) / sound_speed_m_s(s.coef_sound, s.gravity_m_s2,
+                                                                              cfg.tank.water_depth_m)
+    return cfg.run.duration_s / dt
+
+
+def batch_key(run: GridRun) -> tuple:
+    """The cases ``owsc sweep`` puts in one batch share everything but their PTO damping."""
+    return run.config_path, tuple(o for o in run.overrides if not o.startswith("pto.damping="))
+
+
+def calibration_key(key: tuple) -> tuple:
+    """Batches whose empty tank is the same (they differ only in the flaps' shape) share one calibration."""
+    return key[0], tuple(o for o in key[1] if not o.startswith("flaps.shape="))
+
+
+def tank_cost(config_path: str, overrides, cfl: float | None, step_factor: float) -> tuple[int, float]:
+    """(particles per tank, estimated steps) of one case, laid out and not stepped."""
+    scene = build_scene(load_config(config_path, list(overrides)))
+    return len(scene.layout.kind), step_factor * sound_bound_steps(scene.config, cfl)
+
+
+def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, reference=REFERENCE_CASE,
+            reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
+            reference_tank_s: float = REFERENCE_TANK_S,
+            reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S) -> list[dict]:
+    """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds."""
+    ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
+    step_factor = reference_steps / sound_bound_steps(ref_cfg)
+    per_particle_step = reference_tank_s / (reference_particles * reference_steps)
+    calibration_per_particle_step = reference_calibration_run_s / (reference_particles * reference_steps)
+    batches: OrderedDict[tuple, list[GridRun]] = OrderedDict()
+    for run in expand_grid(grid):
+        batches.setdefault(batch_key(run), []).append(run)
+    rows, calibrated = [], set()
+    for key, runs in batches.items():
+        particles, steps = tank_cost(*key, cfl, step_factor)
+        work = particles * steps
+        first_of_its_tank = calibration_key(key) not in calibrated
+        calibrated.add(calibration_key(key))
+        rows.append({
+            "batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
+            "steps_estimated": round(steps), "tank_gpu_s": work * per_particle_step,
+            "cases_gpu_s": len(runs) * work * per_particle_step,
+            "calibration_gpu_s": calibration_runs * work * calibration_per_particle_step if first_of_its_tank else 0.0,
+        })
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("grid", help="grid YAML file (e.g. configs/paper/grid.yaml)")
+    ap.add_argument("--cfl", type=float, default=None, help="project the grid at this sph.cfl (default: each config's)")
+    ap.add_argument("--calibration-runs", type=int, default=2, help="empty-tank runs a batch's calibration takes")
+    ap.add_argument("--calibrated", action="store_true", help="the calibrations are cached: count none")
+    ap.add_argument("--out", default=None, help="also write the rows to this CSV file")
+    a = ap.parse_args(argv)
+    if a.cfl is not None and a.cfl <= 0:
+        ap.error(f"argument --cfl: must be above 0, got {a.cfl:g}")
+    if a.calibration_runs < 0:
+        ap.error(f"argument --calibration-runs: must be 0 or more, got {a.calibration_runs}")
+    if not Path(a.grid).is_file():
+        ap.error(f"grid file {a.grid} does not exist")
+    rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs)
+    for r in rows:
+        print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
+              f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank")
+    cases = sum(r["cases_gpu_s"] for r in rows) / 3600
+    calib = sum(r["calibration_gpu_s"] for r in rows) / 3600
+    n = sum(r["cases"] for r in rows)
+    print(f"{n} cases in {len(rows)} batches: {cases:.2f} GPU-hours of cases + {calib:.2f} of calibration = "
+          f"{cases + calib:.2f} GPU-hours (projected from the H100 case in this module's docstring)")
+    if a.out:
+        output.write_csv(Path(a.out), rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

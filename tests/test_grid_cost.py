@@ -1,0 +1,44 @@
+"""The grid's cost projection (solver.studies.grid_cost): batches as the sweep groups them, steps that
+follow the time step's sound bound, one calibration per empty tank, and its bad input."""
+
+import pytest
+
+from solver.studies import grid_cost
+
+TINY_GRID = "configs/tiny/grid.yaml"
+TINY_SINGLE = "configs/tiny/single_flap.yaml", ("flaps.count=1", "run.duration_s=0.9", "pto.damping=0.5")
+
+
+def _project(**kw):
+    return grid_cost.project(TINY_GRID, reference=TINY_SINGLE, reference_particles=1000, reference_steps=500,
+                             reference_tank_s=2.0, reference_calibration_run_s=3.0, **kw)
+
+
+def test_batches_are_the_layouts_and_the_reference_projects_to_itself():
+    rows = _project()
+    assert [r["batch"] for r in rows] == ["single", "dual"] and [r["cases"] for r in rows] == [2, 2]
+    single, dual = rows
+    assert single["steps_estimated"] == 500  # the reference case's own measured steps
+    assert single["tank_gpu_s"] == pytest.approx(2.0 * single["particles_per_tank"] / 1000)
+    assert single["cases_gpu_s"] == pytest.approx(2 * single["tank_gpu_s"])
+    assert single["calibration_gpu_s"] == pytest.approx(2 * 3.0 * single["particles_per_tank"] / 1000)
+    assert dual["particles_per_tank"] > single["particles_per_tank"]  # the second flap's longer tank
+
+
+def test_steps_follow_the_cfl_and_shapes_share_a_calibration(tmp_path):
+    assert _project(cfl=0.4)[0]["steps_estimated"] == pytest.approx(_project(cfl=0.2)[0]["steps_estimated"] / 2, abs=1)
+    grid = tmp_path / "grid.yaml"
+    grid.write_text(f"base: {TINY_GRID.replace('grid.yaml', 'single_flap.yaml')}\naxes:\n  pto.damping: [0.5]\n"
+                    "  flaps.shape: [rectangular, diamond]\nlayouts:\n  single:\n    flaps.count: 1\n"
+                    "    run.duration_s: 0.9\n")
+    rows = grid_cost.project(str(grid), reference=TINY_SINGLE)
+    assert [r["calibration_gpu_s"] > 0 for r in rows] == [True, False]  # one empty tank, calibrated once
+
+
+@pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--calibration-runs", "-1"], "--calibration-runs"),
+                                         ([], "does not exist")])
+def test_bad_arguments_name_the_field(args, field, capsys, tmp_path):
+    grid = TINY_GRID if args else str(tmp_path / "missing.yaml")
+    with pytest.raises(SystemExit):
+        grid_cost.main([grid] + args)
+    assert field in capsys.readouterr().err

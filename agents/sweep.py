@@ -54,7 +54,9 @@ batch a Ray task on one GPU or CPU of a cluster (agents.sweep_ray, which says ho
 retried); the table is the same either way.
 
 Resumable: the table is rewritten whole (temporary file + rename) after each batch, so a killed sweep
-leaves the last complete table; run the same command again and the cases in the table are skipped. A
+leaves the last complete table; run the same command again and the cases in the table are skipped
+(with ``--retry-diverged``, those whose rows diverged are run again, their old rows kept until the new ones
+replace them, e.g. after a fix that the sweep's hash does not see). A
 DIR holding a sweep of another grid (another hash) is refused. Inside a batch (local backend), the
 episode is checkpointed every ``--checkpoint-every-s`` of wall time (default 120; 0: after every control
 interval) to ``DIR/batches/<batch>.npz`` (agents.rollout_checkpoint: the tanks' whole state and the records
@@ -350,6 +352,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="local backend: checkpoint a running batch this often (s of wall time, default 120; 0: every "
                         "control interval) so a killed sweep resumes it where it was")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
+    p.add_argument("--retry-diverged", action="store_true",
+                   help="run the chosen cases whose rows in the table diverged again (e.g. after a fix); "
+                        "their rows are replaced as their batches finish")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -431,15 +436,19 @@ def main(argv: list[str] | None = None) -> int:
     order = {c.name: i for i, c in enumerate(cases)}
     sch = schema(max(c.cfg.flaps.count for c in cases))
     rows = {r["case"]: r for r in read_rows(out)}
+    # Rows to run again stay in the table on disk until their batch's rows replace them, so a sweep killed
+    # meanwhile keeps them.
+    retry = {n for n in chosen if args.retry_diverged and n in rows and rows[n]["diverged"]}
+    kept = {n: r for n, r in rows.items() if n not in retry}
     try:
         from tqdm import tqdm
     except ImportError:
         tqdm = None
-    bar = tqdm(total=len(chosen), initial=len(chosen & rows.keys()), unit="case", disable=args.no_progress,
+    bar = tqdm(total=len(chosen), initial=len(chosen & kept.keys()), unit="case", disable=args.no_progress,
                dynamic_ncols=True) if tqdm else None
     ran = 0
     work = [(todo[k:k + args.max_tanks], g) for g in groups
-            for todo in [[c for c in g if c.name in chosen and c.name not in rows]] for k in range(0, len(todo), args.max_tanks)]
+            for todo in [[c for c in g if c.name in chosen and c.name not in kept]] for k in range(0, len(todo), args.max_tanks)]
     settings = {"control_interval_s": args.control_interval_s, "device": args.device, "cache_dir": args.cache_dir,
                 "calibrate": args.calibrate}
     from solver.errors import RunStopped

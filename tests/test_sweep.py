@@ -223,6 +223,21 @@ def test_diverged_tank_is_a_row_with_its_cause(tmp_path, cache):
     assert len(healthy) == 1 and math.isfinite(healthy[0]["power_0_w"]) and healthy[0]["divergence"] is None
 
 
+def test_retry_diverged_runs_only_the_diverged_cases_again(tmp_path, cache, capsys):
+    """Resumed, a sweep keeps its diverged rows; with --retry-diverged it runs those cases (here they
+    diverge again, CFL 0.7 being what breaks them) and nothing else."""
+    out = tmp_path / "sweep"
+    args = argv(out, cache, "--only", "single_*", "--set", "sph.cfl=0.7", "--control-interval-s", "0.04")
+    assert sweep.main(args) == 1
+    first = rows(out)
+    assert sweep.main(args) == 1 and "2 cases (0 run now, 2 from the table), 1 diverged" in capsys.readouterr().out
+    assert sweep.main(args + ["--retry-diverged"]) == 1
+    assert "2 cases (1 run now, 1 from the table), 1 diverged" in capsys.readouterr().out
+    again = rows(out)
+    assert [r["case"] for r in again] == [r["case"] for r in first]
+    assert [r for r in again if not r["diverged"]] == [r for r in first if not r["diverged"]]  # kept as it was
+
+
 @pytest.fixture(scope="module")
 def single_layout(tmp_path_factory, cache):
     """The rows of the one-flap layout's batch (2 tanks), run uninterrupted."""

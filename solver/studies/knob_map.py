@@ -52,7 +52,7 @@ COMMON = [
     ("cells-1", ["run.cells_per_support=1"]), ("cells-3", ["run.cells_per_support=3"]),
     ("visco-bound-0", ["sph.visco_bound_factor=0"]), ("gradient-in-force-pass", ["sph.density_gradient=in_force_pass"]),
     ("boundary-extrapolated", ["sph.boundary_density=extrapolated"]),
-    ("boundary-continuity", ["sph.boundary_density=continuity"]),  # DBC: undoes the paper configs' walls
+    ("boundary-continuity", ["sph.boundary_density=continuity"]),  # DBC, against a baseline --set to extrapolated walls
     ("shifting-fs-1.9", ["sph.shifting.free_surface_threshold=1.9"]),
     ("boundary-extrapolated-fs-1.9", ["sph.boundary_density=extrapolated", "sph.shifting.free_surface_threshold=1.9"]),
 ]

@@ -150,11 +150,14 @@ def test_a_cfl_beyond_the_checked_range_is_warned():
 def test_verlet_without_artificial_viscosity_is_warned():
     """The flap knob map with the paper configs' wave scheme (benchmarks/RESULTS.md, "The knob map with
     the wave scheme"): Verlet with alpha 0 and coef_h 1.6 diverges at 0.5-0.8 s on the WC4 flap at H/dp 15,
-    DBC or extrapolated walls, so such a config is warned before it runs; with alpha 0.003 it ran."""
+    DBC or extrapolated walls (with Verlet's step before the fix of test_stability's
+    test_verlet_leaps_over_the_steps_it_took), so such a config is warned before it runs."""
     scheme = ["sph.alpha_visc=0", "sph.coef_h=1.6", "sph.integrator=verlet"]
     assert any("sph.integrator = verlet with sph.alpha_visc = 0" in w for w in check_scene(load_config(TINY, scheme)))
-    assert not any("verlet" in w for w in check_scene(load_config(TINY, scheme + ["sph.alpha_visc=0.003"])))
+    assert not any("sph.alpha_visc = 0" in w for w in check_scene(load_config(TINY, scheme + ["sph.alpha_visc=0.003"])))
     assert not any("verlet" in w for w in check_scene(load_config(TINY, scheme[:2])))
+    # with flaps, Verlet is warned of its noisy torque (the tiny flap's mean power 4-36x symplectic's)
+    assert any("torque is noisy" in w for w in check_scene(load_config(TINY, ["sph.integrator=verlet"])))
 
 
 # ------------------------------------------------------------------ no empty run folder (item 8)

@@ -7,7 +7,9 @@ from solver.core.constants import KIND_FLUID
 from solver.errors import SimulationDiverged
 from solver.core.simulator import Simulator
 from solver.scene.build import build_scene
-from helpers import dam_break, hydrostatic
+from helpers import TINY, dam_break, hydrostatic
+from solver.config import load_config
+from solver.core.constants import CLOCK_DT, CLOCK_DT_PREV
 
 SHORT_DAM = ["sph.dp=0.01", "run.duration_s=0.2", "run.output_interval_s=0.02"]
 
@@ -91,3 +93,31 @@ def test_fluid_inside_a_wall_is_detected():
     err = info.value
     assert "through a wall" in err.reason
     assert err.particle == corner and err.position_m[1] < -dp
+
+
+def test_verlet_leaps_over_the_steps_it_took():
+    """Verlet's leapfrog v(n+1) = v(n-1) + (dt(n-1) + dt(n)) a(n) spans the two steps actually taken. When it
+    leapt 2 dt, the step shortened to land on each output time (every 0.02 s here) and the one after it
+    leapt over time they did not cover: the tiny flap scene advanced output by output stopped at 0.33 s
+    (density band) while the same run advanced in one call went on. Now both run to 1 s, and the clock
+    keeps the step before the last."""
+    cfg = load_config(TINY, ["sph.integrator=verlet", "run.duration_s=1"])
+    sim = Simulator(build_scene(cfg), "cpu")
+    interval = sim.model.config.run.output_interval_s
+    for k in range(1, int(round(1.0 / interval)) + 1):
+        sim.advance_to(min(1.0, k * interval))
+        if k == 1:
+            clock = sim.state.clock.numpy()[0]
+            assert 0 < clock[CLOCK_DT_PREV] and 0 < clock[CLOCK_DT] <= 1.2 * clock[CLOCK_DT_PREV]
+    assert sim.time_s == pytest.approx(1.0)
+
+
+def test_a_checkpoint_of_the_three_column_clock_loads():
+    """A state saved before the clock kept dt_prev (its rows [t, dt, t_end]) loads with dt_prev = 0, so its
+    next Verlet step leaps over 2 dt as it did then."""
+    sim = _run(hydrostatic(), 0.01)
+    snap = sim.save_state()
+    snap["state.clock"] = snap["state.clock"][:, :3]
+    sim.load_state(snap)
+    clock = sim.state.clock.numpy()
+    assert clock.shape[1] == 4 and clock[0, CLOCK_DT_PREV] == 0 and clock[0, 0] == pytest.approx(0.01)

@@ -20,8 +20,10 @@ MOTION_PISTON = 1  # prescribed translation along x
 MOTION_FLAP = 2  # prescribed rotation about the pivot (flap paddle)
 MOTION_HINGED = 3  # dynamic: turned about its hinge by the fluid, its weight and the PTO
 
-# Entries of each tank's row of the device clock, State.clock[tank] = [t, dt, t_end] (float64, s).
-CLOCK_T, CLOCK_DT, CLOCK_T_END = 0, 1, 2
+# Entries of each tank's row of the device clock, State.clock[tank] = [t, dt, t_end, dt_prev] (float64, s):
+# dt_prev is the tank's last step before this one (0 before its first), which Verlet's leapfrog spans.
+CLOCK_T, CLOCK_DT, CLOCK_T_END, CLOCK_DT_PREV = 0, 1, 2, 3
+CLOCK_COLUMNS = 4
 # Entries of each tank's row of the failure record: Workspace.fail_info[tank] = [count, code, particle id, -]
 # and Workspace.fail_vals[tank] = [x, z, value, t].
 FAIL_COUNT, FAIL_CODE, FAIL_PARTICLE = 0, 1, 2

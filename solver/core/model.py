@@ -16,7 +16,7 @@ import warp as wp
 from ..config import Config
 from ..errors import ConfigError
 from .kernels.common import DDT_FOURTAKAS, DDT_MOLTENI, DDT_NONE, DDT_RENORMALIZED, SphParams
-from .constants import (KIND_FLUID, KIND_HINGED, MOTION_HINGED, eos_stiffness_pa, kernel_support, smoothing_length,
+from .constants import (CLOCK_COLUMNS, KIND_FLUID, KIND_HINGED, MOTION_HINGED, eos_stiffness_pa, kernel_support, smoothing_length,
                         sound_speed_m_s)
 from .layout import TankLayout
 
@@ -113,7 +113,7 @@ class State:
     """
 
     particles: ParticleArrays
-    clock: wp.array  # float64 (tanks, 3): [t, dt, t_end] of each tank (s)
+    clock: wp.array  # float64 (tanks, CLOCK_COLUMNS): [t, dt, t_end, dt_prev] of each tank (s)
     steps: wp.array  # int32 (tanks,): time steps each tank has taken (dt > 0)
     batch_steps: wp.array  # int32 [steps launched for the whole batch]
     body_disp: wp.array  # vec2d per body (m)
@@ -281,7 +281,7 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
     omega_start = pad(per_body("start_omega_rad_s", np.float32))
     state = State(
         particles=particles,
-        clock=wp.zeros((n_tanks, 3), wp.float64, device=dev),
+        clock=wp.zeros((n_tanks, CLOCK_COLUMNS), wp.float64, device=dev),
         steps=wp.zeros(n_tanks, wp.int32, device=dev), batch_steps=wp.zeros(1, wp.int32, device=dev),
         body_disp=wp.zeros(nbt, wp.vec2d, device=dev), body_angle=wp.array(angle_start, wp.float64, device=dev),
         body_lin_vel=wp.zeros(nbt, wp.vec2, device=dev), body_omega=wp.array(omega_start, float, device=dev),

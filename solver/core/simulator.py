@@ -20,7 +20,7 @@ import warp as wp
 from ..config import Config
 from ..errors import SimulationDiverged
 from .kernels import bodies, common, integrate, interactions, neighbours, tanks
-from .constants import (CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
+from .constants import (CLOCK_COLUMNS, CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
                         FAIL_Z)
 from .model import PARTICLE_FIELDS, Control, Model, ParticleArrays, State, build
 from .step import STEPPERS, Workspace, density_gradient, sort_particles
@@ -46,7 +46,7 @@ CONTROL_FIELDS = ("motion_kind", "pto_damping", "amp", "omega", "phase", "ramp_s
 class TankSnapshot:
     """One tank's complete state on the device: particles in their slot order (ids local to the tank),
     its cell ranges, the density-diffusion gradient of its last step, body state, Control rows, clock
-    row [t, dt, t_end] and step count."""
+    row [t, dt, t_end, dt_prev] and step count."""
 
     particles: ParticleArrays
     cell_start: wp.array
@@ -54,7 +54,7 @@ class TankSnapshot:
     grad_rho: wp.array
     bodies: dict  # BODY_STATE_FIELDS -> array of bodies_per_tank rows
     control: dict  # CONTROL_FIELDS -> array of bodies_per_tank rows
-    clock: wp.array  # float64 (1, 3)
+    clock: wp.array  # float64 (1, CLOCK_COLUMNS)
     steps: wp.array  # int32 (1,)
 
     @property
@@ -72,6 +72,18 @@ class TankSnapshot:
         out["state.clock"] = self.clock.numpy().copy()
         out["state.steps"] = self.steps.numpy().copy()
         return out
+
+
+def _clock_rows(value: np.ndarray, n_tanks: int) -> np.ndarray:
+    """A saved clock as this simulator's (tanks, CLOCK_COLUMNS) rows: a checkpoint of one batch-wide clock
+    is a single row for every tank, and one written before the clock kept dt_prev gets dt_prev = 0 (the
+    next Verlet step then leaps over 2 dt, as it did)."""
+    value = np.atleast_2d(value)
+    if value.shape[0] == 1 and n_tanks > 1 and value.ndim == 2:
+        value = np.tile(value, (n_tanks, 1))
+    if value.ndim == 2 and value.shape[1] < CLOCK_COLUMNS:
+        value = np.hstack([value, np.zeros((value.shape[0], CLOCK_COLUMNS - value.shape[1]))])
+    return value
 
 
 def _host_shape(arr: wp.array, rows: int | None = None) -> tuple:
@@ -393,8 +405,8 @@ class Simulator:
             target = {"particles": self.state.particles, "state": self.state, "control": self.control,
                       "workspace": self.ws}[group]
             arr = getattr(target, name)
-            if name == "clock" and value.shape == (3,):  # checkpoint of one batch-wide clock
-                value = np.tile(value, (n, 1))
+            if name == "clock":
+                value = _clock_rows(value, n)
             elif name == "steps" and value.shape == (1,):
                 value = np.repeat(value, n)
             if _host_shape(arr) != value.shape:
@@ -477,6 +489,8 @@ class Simulator:
             if name not in arrays:
                 raise ValueError(f"tank snapshot lacks entry {name}")
             value = np.asarray(arrays[name])
+            if name == "state.clock":
+                value = _clock_rows(value, 1)
             expected = _host_shape(arr, rows)
             if value.shape != expected:
                 raise ValueError(f"tank snapshot entry {name} has shape {value.shape}, this simulator expects "

@@ -34,8 +34,12 @@ def scheme_warnings(cfg: Config) -> list[str]:
     out = []
     if cfg.sph.integrator == "verlet" and cfg.sph.alpha_visc == 0 and cfg.sph.coef_h > 1.5:
         out.append(f"sph.integrator = verlet with sph.alpha_visc = 0 and sph.coef_h = {cfg.sph.coef_h:g} diverged "
-                   "within a second on the WC4 flap at H/dp 15 (0.5-0.8 s, DBC and extrapolated walls: "
-                   "benchmarks/RESULTS.md); the symplectic integrator or alpha_visc > 0 runs it")
+                   "within a second on the WC4 flap at H/dp 15 (0.5-0.8 s, DBC and extrapolated walls), measured "
+                   "before Verlet's leapfrog spanned the steps it took, and not rerun since (benchmarks/RESULTS.md)")
+    if cfg.sph.integrator == "verlet" and cfg.flaps.count:
+        out.append("sph.integrator = verlet with flaps: on the tiny flap scene (configs/tiny) the flap's torque is "
+                   "noisy and its mean PTO power 4-36 times the symplectic integrator's; at H/dp 15 with alpha 0.003 "
+                   "and coef_h 1.3 its power was within 0.5 % (benchmarks/RESULTS.md)")
     if cfg.flaps.count and cfg.sph.boundary_density == "extrapolated" and cfg.sph.cfl > CFL_CHECKED_MAX_FLAPS_EXTRAPOLATED:
         out.append(f"sph.cfl = {cfg.sph.cfl:g} is above {CFL_CHECKED_MAX_FLAPS_EXTRAPOLATED:g}, the largest a flap's "
                    "answers were checked at with sph.boundary_density = extrapolated: the WC4 flap diverges at 0.4 "

@@ -1,6 +1,6 @@
 """Time integration: time-step criteria, symplectic predictor/corrector, Verlet, body motion, checks.
 
-Each tank keeps its own clock on the device (``clock[tank] = [t, dt, t_end]``, float64) and its
+Each tank keeps its own clock on the device (``clock[tank] = [t, dt, t_end, dt_prev]``, float64) and its
 own time step from its own criteria, so a tank's trajectory does not depend on the other tanks of
 its batch. A block of steps can be captured in one CUDA graph: each step's dt is clamped to reach
 the tank's ``t_end`` exactly; a tank that has reached it (or has failed) has dt = 0, and every
@@ -9,7 +9,7 @@ kernel leaves a tank with dt = 0 untouched.
 
 import warp as wp
 
-from ..constants import (CLOCK_DT, CLOCK_T, CLOCK_T_END, FAIL_COUNT, KIND_FLUID, KIND_HINGED, KIND_MOVING,
+from ..constants import (CLOCK_DT, CLOCK_DT_PREV, CLOCK_T, CLOCK_T_END, FAIL_COUNT, KIND_FLUID, KIND_HINGED, KIND_MOVING,
                          MOTION_FLAP, MOTION_PISTON)
 from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, REDUCE_SLOTS, SphParams, damping_factor,
                      eos_values, report_failure, settling_factor)
@@ -59,6 +59,8 @@ def compute_time_step(p: SphParams, tank_max: wp.array(dtype=float, ndim=2), clo
         # Avoid leaving a sliver of a step before t_end.
         elif dt >= remaining or remaining - dt < wp.float64(0.05) * dt:
             dt = wp.min(remaining, wp.float64(1.05) * dt)
+    if clock[w, CLOCK_DT] > wp.float64(0.0):  # an idle tank (dt = 0) keeps its last real step
+        clock[w, CLOCK_DT_PREV] = clock[w, CLOCK_DT]
     clock[w, CLOCK_DT] = dt
 
 
@@ -310,22 +312,28 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
                   pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
                   vel_prev: wp.array(dtype=wp.vec2), rho_prev: wp.array(dtype=float),
                   fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2)):
-    """Verlet (DualSPHysics form): leapfrog from n-1 with 2 dt, an Euler step every verlet_euler_every."""
+    """Verlet (DualSPHysics form): leapfrog from n-1 over the two steps' span (2 dt when they are equal), an
+    Euler step every verlet_euler_every. The span is the two actual steps: a step shortened to land on an
+    output time and the one after it would otherwise leap over a time they do not cover."""
     i = wp.tid()
     w = world[pid[i]]
     dt = float(clock[w, CLOCK_DT])
     if dt == 0.0:
         return
+    dt_prev = float(clock[w, CLOCK_DT_PREV])
+    span = dt + dt_prev
+    if dt_prev <= 0.0:  # the first step (or a checkpoint that kept no previous step)
+        span = 2.0 * dt
     euler = (steps[w] % p.verlet_euler_every) == 0
     k = kind[i]
     v = vel[i]
     r = rho[i]
-    r_new = rho_prev[i] + 2.0 * dt * drho_dt[i]
+    r_new = rho_prev[i] + span * drho_dt[i]
     if euler:
         r_new = r + dt * drho_dt[i]
     if k == KIND_FLUID:
         a = accel[i]
-        v_new = vel_prev[i] + a * (2.0 * dt)
+        v_new = vel_prev[i] + a * span
         if euler:
             v_new = v + a * dt
         v_new = v_new * (settling_factor(clock[w, CLOCK_T], dt, p) * damping_factor(pos[i], dt, damping[w], p))

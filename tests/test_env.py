@@ -97,7 +97,11 @@ def test_reset_from_cache_equals_simulated_state(cache):
             np.testing.assert_array_equal(e.sim.flap_state()[k], v)
 
 
-def test_cache_file_is_written_whole(cache):
+def test_cache_file_is_written_whole(tmp_path):
+    """A warm start made here lands in its cache folder as one npz, no temporary left (the in-memory copy is
+    cleared first: a test that ran before in this worker may have made the same scene's warm start elsewhere)."""
+    warm_start._MEMORY.clear()
+    cache = tmp_path / "cache"
     env = make(cache).unwrapped
     files = sorted(p.name for p in cache.iterdir())
     assert f"{env.tanks.warm.key}.npz" in files

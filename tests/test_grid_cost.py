@@ -21,21 +21,31 @@ def test_batches_are_the_layouts_and_the_reference_projects_to_itself():
     assert single["steps_estimated"] == 500  # the reference case's own measured steps
     assert single["tank_gpu_s"] == pytest.approx(2.0 * single["particles_per_tank"] / 1000)
     assert single["cases_gpu_s"] == pytest.approx(2 * single["tank_gpu_s"])
-    assert single["calibration_gpu_s"] == pytest.approx(2 * 3.0 * single["particles_per_tank"] / 1000)
+    assert single["calibration_gpu_s"] is None and dual["calibration_gpu_s"] is None  # 0.9 s: too short to calibrate
     assert dual["particles_per_tank"] > single["particles_per_tank"]  # the second flap's longer tank
 
 
 def test_steps_follow_the_cfl_and_shapes_share_a_calibration(tmp_path):
     assert _project(cfl=0.4)[0]["steps_estimated"] == pytest.approx(_project(cfl=0.2)[0]["steps_estimated"] / 2, abs=1)
-    grid = tmp_path / "grid.yaml"
-    grid.write_text(f"base: {TINY_GRID.replace('grid.yaml', 'single_flap.yaml')}\naxes:\n  pto.damping: [0.5]\n"
-                    "  flaps.shape: [rectangular, diamond]\nlayouts:\n  single:\n    flaps.count: 1\n"
-                    "    run.duration_s: 0.9\n")
-    rows = grid_cost.project(str(grid), reference=TINY_SINGLE)
-    assert [r["calibration_gpu_s"] > 0 for r in rows] == [True, False]  # one empty tank, calibrated once
+    grid = tmp_path / "grid.yaml"  # 6 s runs: long enough to calibrate (the 0.9 s of the tiny grid is not)
+    grid.write_text(f"base: {TINY_SINGLE[0]}\naxes:\n  pto.damping: [0.5]\n  flaps.shape: [rectangular, diamond]\n"
+                    "layouts:\n  single:\n    flaps.count: 1\n    run.duration_s: 6\n"
+                    "  dual:\n    flaps.count: 2\n    flaps.spacing_wavelengths: 0.5\n    run.duration_s: 6\n")
+    rows = grid_cost.project(str(grid), reference=TINY_SINGLE, reference_particles=1000, reference_steps=500,
+                             reference_tank_s=2.0, reference_calibration_run_s=3.0)
+    paid = {r["batch"]: r["calibration_gpu_s"] > 0 for r in rows}
+    assert sorted(paid.values()) == [False, False, True, True]
+    for layout in ("single", "dual"):  # the first shape of each layout calibrates its empty tank; the other reuses it
+        assert [paid[b] for b in paid if b.startswith(layout)] == [True, False]
+    single = next(r for r in rows if paid[r["batch"]] and r["batch"].startswith("single"))
+    # two runs of the empty tank at 3 s a reference run: its particles are about the flapped tank's (the flap's
+    # particles take the water's place on the lattice), its steps the same
+    full_tank = 2 * 3.0 * single["particles_per_tank"] * single["steps_estimated"] / (1000 * 500)
+    assert single["calibration_gpu_s"] == pytest.approx(full_tank, rel=0.05)
 
 
-@pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--calibration-runs", "-1"], "--calibration-runs"),
+@pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--cfl", "nan"], "--cfl"),
+                                         (["--calibration-runs", "-1"], "--calibration-runs"),
                                          ([], "does not exist")])
 def test_bad_arguments_name_the_field(args, field, capsys, tmp_path):
     grid = TINY_GRID if args else str(tmp_path / "missing.yaml")

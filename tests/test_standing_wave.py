@@ -64,19 +64,16 @@ def test_decay_at_two_resolutions(runs):
         assert s["decay_per_period"] > s["decay_per_period_viscous_estimate"]
 
 
-def test_verlet_fails_loudly_on_the_standing_wave(tmp_path):
-    """A failure the knob map found (benchmarks/RESULTS.md): the Verlet integrator lets this wave's
-    density run out of its band at about 0.72 s (d/dp 20). The run must stop there and say so, never
-    return numbers; the summary keeps the cause."""
-    import json
-
-    from solver.errors import SimulationDiverged
-
-    cfg = load_config(CONFIG, ["sph.integrator=verlet", "run.duration_s=1.0"])
-    with pytest.raises(SimulationDiverged, match="density"):
-        run_case(cfg, tmp_path / "verlet", device="cpu")
-    s = json.loads((tmp_path / "verlet" / "summary.json").read_text())
-    assert s["diverged"] and "density" in s["divergence"]["reason"] and 0.3 < s["divergence"]["time_s"] < 1.0
+def test_verlet_keeps_the_standing_wave(tmp_path):
+    """The knob map once found Verlet letting this wave's density out of its band at 0.72 s (d/dp 20):
+    its leapfrog spanned 2 dt where the step before had been shortened to land on an output time. With
+    the leap over the two steps it took (test_stability's test_verlet_leaps_over_the_steps_it_took) it
+    runs the three periods like the symplectic scheme: period -5.06 % against -4.93 %, loss 15.3 % a
+    period against 14.8 % (benchmarks/RESULTS.md, "Verlet on the CPU's knob maps after the fix")."""
+    s = run_case(load_config(CONFIG, ["sph.integrator=verlet"]), tmp_path / "verlet", device="cpu")
+    assert not s["diverged"] and s["crossings"] >= 5
+    assert abs(s["period_error"]) < 0.06  # the symplectic run's bound at this resolution
+    assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.2
 
 
 def test_extrapolated_walls_free_the_contact_line(tmp_path):

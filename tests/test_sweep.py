@@ -236,6 +236,8 @@ def test_retry_diverged_runs_only_the_diverged_cases_again(tmp_path, cache, caps
     again = rows(out)
     assert [r["case"] for r in again] == [r["case"] for r in first]
     assert [r for r in again if not r["diverged"]] == [r for r in first if not r["diverged"]]  # kept as it was
+    retried = [r for r in again if r["diverged"]]
+    assert [r["tanks_in_batch"] for r in first if r["diverged"]] == [2] and [r["tanks_in_batch"] for r in retried] == [1]
 
 
 @pytest.fixture(scope="module")

@@ -6,20 +6,25 @@ Each batch of the grid (the cases that differ only in their damping, as ``owsc s
 laid out without being stepped, for its particles per tank. Its steps are the measured case's, scaled by
 its simulated time over the sound bound of its time step, CFL h / c0, which sets the step of these scenes
 (the measured case's steps over that bound give the factor that the force and viscous bounds add). A tank's
-seconds in a batch then go with particles x steps at the measured case's rate, and each batch adds its
-calibration: ``--calibration-runs`` runs of its empty tank, alone, at the measured calibration's rate, once
-for the batches that share that tank (the four shapes of a layout).
+seconds in a batch then go with particles x steps at the measured case's rate. Each batch adds its
+calibration, ``--calibration-runs`` runs of its empty tank (the particles of that tank, without flaps) alone
+at the measured calibration's rate, once for the batches whose empty tank has the same calibration cache key
+(solver.running.calibration.cache_key: the four shapes of a layout share one); ``None`` where the runs are
+too short to calibrate.
 
 The defaults are the measured WC4 case (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15"):
 rectangular single flap, H/dp 15, DBC walls, one H100: 81,081 particles, 106,970 steps, 25.28 s a tank in
-the batch of six dampings, 44.5 s a calibration run (the walls then stood 3 H above the still water; at 4 H
-the same tank has 81,231 particles). The projection is no measurement: it assumes every
-case steps at that case's rate per particle-step, which larger batches and tanks beat and smaller ones miss.
+the batch of six dampings (its steps are those of the knob map's sealed DBC single run of that case), and
+44.5 s a calibration run, taken with extrapolated walls, so an upper bound for DBC (the walls then stood
+3 H above the still water; at 4 H the same tank has 81,231 particles). The projection is no measurement: it
+assumes every case steps at that case's rate per particle-step, which larger batches and tanks beat and
+smaller ones miss.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import re
 import sys
 from collections import OrderedDict
@@ -27,7 +32,9 @@ from pathlib import Path
 
 from ..config import load_config
 from ..core.constants import smoothing_length, sound_speed_m_s
+from ..errors import ConfigError
 from ..running import output
+from ..running.calibration import cache_key, empty_tank_config
 from ..running.grid import GridRun, expand_grid
 from ..scene.build import build_scene
 
@@ -51,15 +58,19 @@ def batch_key(run: GridRun) -> tuple:
     return run.config_path, tuple(o for o in run.overrides if not o.startswith("pto.damping="))
 
 
-def calibration_key(key: tuple) -> tuple:
-    """Batches whose empty tank is the same (they differ only in the flaps' shape) share one calibration."""
-    return key[0], tuple(o for o in key[1] if not o.startswith("flaps.shape="))
-
-
-def tank_cost(config_path: str, overrides, cfl: float | None, step_factor: float) -> tuple[int, float]:
-    """(particles per tank, estimated steps) of one case, laid out and not stepped."""
-    scene = build_scene(load_config(config_path, list(overrides)))
+def tank_cost(cfg, cfl: float | None, step_factor: float) -> tuple[int, float]:
+    """(particles per tank, estimated steps) of one config, laid out and not stepped."""
+    scene = build_scene(cfg)
     return len(scene.layout.kind), step_factor * sound_bound_steps(scene.config, cfl)
+
+
+def empty_tank(cfg):
+    """(calibration cache key, empty-tank config) of a case, or None where its runs are too short to calibrate."""
+    try:
+        empty = empty_tank_config(cfg)
+    except ConfigError:
+        return None
+    return cache_key(empty), empty
 
 
 def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, reference=REFERENCE_CASE,
@@ -76,15 +87,23 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, refe
         batches.setdefault(batch_key(run), []).append(run)
     rows, calibrated = [], set()
     for key, runs in batches.items():
-        particles, steps = tank_cost(*key, cfl, step_factor)
+        cfg = load_config(key[0], list(key[1]))
+        particles, steps = tank_cost(cfg, cfl, step_factor)
         work = particles * steps
-        first_of_its_tank = calibration_key(key) not in calibrated
-        calibrated.add(calibration_key(key))
+        empty = empty_tank(cfg) if calibration_runs else None
+        if empty is None:
+            calibration_s = None if calibration_runs else 0.0
+        elif empty[0] in calibrated:
+            calibration_s = 0.0
+        else:
+            calibrated.add(empty[0])
+            empty_particles, empty_steps = tank_cost(empty[1], cfl, step_factor)
+            calibration_s = calibration_runs * empty_particles * empty_steps * calibration_per_particle_step
         rows.append({
             "batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
             "steps_estimated": round(steps), "tank_gpu_s": work * per_particle_step,
             "cases_gpu_s": len(runs) * work * per_particle_step,
-            "calibration_gpu_s": calibration_runs * work * calibration_per_particle_step if first_of_its_tank else 0.0,
+            "calibration_gpu_s": calibration_s,
         })
     return rows
 
@@ -97,8 +116,8 @@ def main(argv=None) -> int:
     ap.add_argument("--calibrated", action="store_true", help="the calibrations are cached: count none")
     ap.add_argument("--out", default=None, help="also write the rows to this CSV file")
     a = ap.parse_args(argv)
-    if a.cfl is not None and a.cfl <= 0:
-        ap.error(f"argument --cfl: must be above 0, got {a.cfl:g}")
+    if a.cfl is not None and not (math.isfinite(a.cfl) and a.cfl > 0):
+        ap.error(f"argument --cfl: must be a number above 0, got {a.cfl:g}")
     if a.calibration_runs < 0:
         ap.error(f"argument --calibration-runs: must be 0 or more, got {a.calibration_runs}")
     if not Path(a.grid).is_file():
@@ -108,10 +127,13 @@ def main(argv=None) -> int:
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
               f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank")
     cases = sum(r["cases_gpu_s"] for r in rows) / 3600
-    calib = sum(r["calibration_gpu_s"] for r in rows) / 3600
+    calib = sum(r["calibration_gpu_s"] or 0.0 for r in rows) / 3600
+    uncalibrated = sum(r["calibration_gpu_s"] is None for r in rows)
     n = sum(r["cases"] for r in rows)
     print(f"{n} cases in {len(rows)} batches: {cases:.2f} GPU-hours of cases + {calib:.2f} of calibration = "
           f"{cases + calib:.2f} GPU-hours (projected from the H100 case in this module's docstring)")
+    if uncalibrated:
+        print(f"{uncalibrated} batches' runs are too short to calibrate (run.duration_s): no calibration counted for them")
     if a.out:
         output.write_csv(Path(a.out), rows)
     return 0

@@ -3,7 +3,7 @@ as the tanks of one OWSCVectorEnv, into one table.
 
     owsc sweep GRID [--only PATTERN ...] [--out DIR] [--device cpu|cuda] [--max-tanks N] [--calibrate]
                [--backend local|ray] [--address ADDRESS] [--control-interval-s S] [--set K=V ...]
-               [--checkpoint-every-s S] [--cache-dir DIR] [--no-progress]
+               [--checkpoint-every-s S] [--time-budget-s S] [--retry-diverged] [--cache-dir DIR] [--no-progress]
 
 Cases: the runs of GRID (solver.running.grid.expand_grid), with ``--set`` on top of each; ``--only`` keeps
 the cases whose name matches any of the fnmatch patterns (a pattern matching nothing is an error). Cases
@@ -70,8 +70,11 @@ name and renamed). The warm-up before a batch's first interval is not checkpoint
 (owsc_env.warm_start), and a calibration continues from the runs it had finished
 (solver.running.calibration). A checkpoint is used only by the
 batch it was written for, on the same kind of device: rerun with the same ``--max-tanks``; checkpoints
-whose cases are all in the table are removed when a sweep ends. Exit codes: 0 done, 1 a case diverged (its row says how), 2 bad input
-(``owsc sweep: error: ...`` naming the cause), 128 + N stopped by signal N.
+whose cases are all in the table are removed when a sweep ends. ``--time-budget-s S`` (local backend) starts
+no batch that would end past S s of wall time by the rate of the batches before it (agents.sweep_budget),
+so that a device call of fixed length ends between batches; the same command runs the rest. Exit codes: 0 done,
+1 a case diverged (its row says how), 2 bad input (``owsc sweep: error: ...`` naming the cause), 3 cases left
+by the time budget, 128 + N stopped by signal N.
 """
 
 from __future__ import annotations
@@ -93,6 +96,7 @@ import numpy as np
 from .ray_tasks import add_backend_arguments, check_backend_arguments
 
 TABLE, CSV, META = "results.parquet", "results.csv", "sweep.json"
+EXIT_BUDGET = 3  # --time-budget-s left cases for another run of the same command
 
 
 @dataclass
@@ -323,6 +327,21 @@ def run_layout_batch(batch: list[Case], group: list[Case], settings: dict, stop=
                      checkpoint)
 
 
+def local_batches(work, settings: dict, stop, budget=None, left: list | None = None):
+    """The rows of each (batch, group) of ``work`` in turn, run here (run_layout_batch). With ``budget``
+    (agents.sweep_budget.TimeBudget), stops before the first batch that would end past it and puts it and
+    the rest in ``left``."""
+    for k, (batch, group) in enumerate(work):
+        estimate = budget.estimate(batch, group) if budget is not None else None
+        if estimate is not None and not budget.fits(estimate):
+            left.extend(work[k:])
+            return
+        rows = run_layout_batch(batch, group, settings, stop)
+        if estimate is not None:
+            budget.ran(estimate)
+        yield rows
+
+
 def failed_row(case: Case, cause: str) -> dict:
     """The row of a case that could not run (its powers null, ``diverged`` true with the cause)."""
     f = case.cfg.flaps
@@ -351,6 +370,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--checkpoint-every-s", type=float, default=120.0,
                    help="local backend: checkpoint a running batch this often (s of wall time, default 120; 0: every "
                         "control interval) so a killed sweep resumes it where it was")
+    p.add_argument("--time-budget-s", type=float, default=None, metavar="S",
+                   help="local backend: start no batch that would end past S s of this sweep's wall time, by the rate "
+                        "of its batches so far (the first always starts); exit 3 with the cases left")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--retry-diverged", action="store_true",
                    help="run the chosen cases whose rows in the table diverged again (e.g. after a fix); "
@@ -392,6 +414,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --control-interval-s: must be finite and > 0, got {args.control_interval_s}")
     if not (math.isfinite(args.checkpoint_every_s) and args.checkpoint_every_s >= 0):
         parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
+    if args.time_budget_s is not None:
+        if not (math.isfinite(args.time_budget_s) and args.time_budget_s > 0):
+            parser.error(f"argument --time-budget-s: must be finite and > 0, got {args.time_budget_s}")
+        if args.backend != "local":
+            parser.error("argument --time-budget-s: works with --backend local (Ray runs the batches at once)")
     from solver.running.runner import check_scene
 
     try:
@@ -454,6 +481,11 @@ def main(argv: list[str] | None = None) -> int:
     from solver.errors import RunStopped
     from solver.running.runner import StopSignals
 
+    budget, left = None, []  # left: the batches the time budget leaves for another sweep
+    if args.time_budget_s is not None:
+        from .sweep_budget import TimeBudget
+
+        budget = TimeBudget(args.time_budget_s, args.calibrate, args.cache_dir)
     # Local: SIGTERM and SIGINT stop at a checkpoint. Ray: signals act as always, and a lost worker's
     # batch is retried whole (agents.sweep_ray).
     with (StopSignals() if args.backend == "local" else contextlib.nullcontext()) as stop:
@@ -463,7 +495,7 @@ def main(argv: list[str] | None = None) -> int:
             finished = run_on_ray(work, settings, args.address)
         else:
             local = {**settings, "out": str(out), "checkpoint_every_s": args.checkpoint_every_s, "command": command}
-            finished = (run_layout_batch(batch, g, local, stop) for batch, g in work)
+            finished = local_batches(work, local, stop, budget, left)
         try:
             for batch_rows in finished:
                 for r in batch_rows:
@@ -486,9 +518,17 @@ def main(argv: list[str] | None = None) -> int:
     if bar is not None:
         bar.close()
     remove_finished_checkpoints(out, rows.keys())
-    diverged = sorted(n for n in chosen if rows[n]["diverged"])
-    print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran} from the table), {len(diverged)} diverged"
+    diverged = sorted(n for n in chosen if n in rows and rows[n]["diverged"])
+    waiting = sum(len(b) for b, _ in left)
+    print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran - waiting} from the table"
+          + (f", {waiting} left by the time budget" if waiting else "") + f"), {len(diverged)} diverged"
           + (f" ({', '.join(diverged[:5])}{', ...' if len(diverged) > 5 else ''})" if diverged else "") + f"; wrote {out}")
+    if waiting:
+        print(f"owsc sweep: the next batch would end past --time-budget-s {args.time_budget_s:g} s "
+              f"({budget.elapsed_s():.0f} s so far): {waiting} cases in {len(left)} batch{'es' * (len(left) != 1)} left; "
+              f"resume: {command}",
+              file=sys.stderr)
+        return EXIT_BUDGET
     return 1 if diverged else 0
 
 

@@ -44,8 +44,17 @@ def test_steps_follow_the_cfl_and_shapes_share_a_calibration(tmp_path):
     assert single["calibration_gpu_s"] == pytest.approx(full_tank, rel=0.05)
 
 
+def test_overrides_apply_to_every_case():
+    """--set on top of every case, as owsc sweep's: a finer dp lays out more particles a tank and takes
+    more steps (the sound bound h / c0 shrinks with dp)."""
+    coarse, fine = _project(), _project(overrides=["sph.dp=0.015"])
+    for f, c in zip(fine, coarse):
+        assert c["particles_per_tank"] < f["particles_per_tank"] and c["steps_estimated"] < f["steps_estimated"]
+
+
 @pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--cfl", "nan"], "--cfl"),
                                          (["--calibration-runs", "-1"], "--calibration-runs"),
+                                         (["--set", "sph.bogus=1"], "'sph.bogus': unknown key"),
                                          ([], "does not exist")])
 def test_bad_arguments_name_the_field(args, field, capsys, tmp_path):
     grid = TINY_GRID if args else str(tmp_path / "missing.yaml")

@@ -69,7 +69,7 @@ def test_verlet_keeps_the_standing_wave(tmp_path):
     its leapfrog spanned 2 dt where the step before had been shortened to land on an output time. With
     the leap over the two steps it took (test_stability's test_verlet_leaps_over_the_steps_it_took) it
     runs the three periods like the symplectic scheme: period -5.06 % against -4.93 %, loss 15.3 % a
-    period against 14.8 % (benchmarks/RESULTS.md, "Verlet on the CPU's knob maps after the fix")."""
+    period against 14.8 % (benchmarks/RESULTS.md, "Verlet on the CPU's knob maps after its step fix")."""
     s = run_case(load_config(CONFIG, ["sph.integrator=verlet"]), tmp_path / "verlet", device="cpu")
     assert not s["diverged"] and s["crossings"] >= 5
     assert abs(s["period_error"]) < 0.06  # the symplectic run's bound at this resolution

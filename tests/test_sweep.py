@@ -183,6 +183,9 @@ def grid_file(tmp_path, axes: str) -> str:
     (lambda p: [GRID, "--set", "run.duration_s=0.5"], "leaves no whole wave period"),
     (lambda p: [GRID, "--max-tanks", "0"], "--max-tanks"),
     (lambda p: [GRID, "--checkpoint-every-s", "nan"], "--checkpoint-every-s: must be finite and >= 0"),
+    (lambda p: [GRID, "--time-budget-s", "0"], "--time-budget-s: must be finite and > 0"),
+    (lambda p: [GRID, "--time-budget-s", "inf"], "--time-budget-s: must be finite and > 0"),
+    (lambda p: [GRID, "--time-budget-s", "60", "--backend", "ray"], "--time-budget-s: works with --backend local"),
 ])
 def test_bad_input_exits_2_naming_the_cause(tmp_path, capsys, make_args, cause):
     with pytest.raises(SystemExit) as e:
@@ -238,6 +241,48 @@ def test_retry_diverged_runs_only_the_diverged_cases_again(tmp_path, cache, caps
     assert [r for r in again if not r["diverged"]] == [r for r in first if not r["diverged"]]  # kept as it was
     retried = [r for r in again if r["diverged"]]
     assert [r["tanks_in_batch"] for r in first if r["diverged"]] == [2] and [r["tanks_in_batch"] for r in retried] == [1]
+
+
+def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp_path, cache, capsys):
+    """A budget shorter than one batch runs the first batch (nothing is measured before it) and stops before
+    the second with exit 3, its table whole and no checkpoint left; the same command then runs the second."""
+    out = tmp_path / "sweep"
+    args = argv(out, cache, "--time-budget-s", "0.5")
+    assert sweep.main(args) == sweep.EXIT_BUDGET
+    captured = capsys.readouterr()
+    assert [r["case"] for r in rows(out)] == CASES[:2]
+    assert "4 cases (2 run now, 0 from the table, 2 left by the time budget)" in captured.out
+    assert "2 cases in 1 batch left; resume: owsc sweep" in captured.err and not (out / "batches").exists()
+    assert sweep.main(argv(out, cache)) == 0
+    assert "4 cases (2 run now, 2 from the table), 0 diverged" in capsys.readouterr().out
+    assert [r["case"] for r in rows(out)] == CASES
+
+
+def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
+    """The budget's estimate of a batch: tanks x particles x sound-bound steps, and, where the layout's
+    calibration is neither cached nor made in this sweep, its two empty-tank runs on top."""
+    from agents.sweep_budget import CALIBRATION_OVER_BATCHED, CALIBRATION_RUNS, BatchWork, TimeBudget
+    from solver.running.calibration import result_path
+    from solver.studies import grid_cost
+
+    cfg = load_config("configs/tiny/single_flap.yaml", ["run.duration_s=6"])
+    group = [sweep.Case("single_damping-0.5", "single", "configs/tiny/single_flap.yaml", ["run.duration_s=6"], cfg, 0.5)]
+    particles, steps = grid_cost.tank_work(cfg)
+    key, calibration = grid_cost.calibration_work(cfg)
+    plain = TimeBudget(60, calibrate=False, cache_dir=tmp_path).estimate(group * 3, group)
+    assert plain.work == pytest.approx(3 * particles * steps) and plain.calibration_key is None
+    budget = TimeBudget(60, calibrate=True, cache_dir=tmp_path)
+    first = budget.estimate(group * 3, group)
+    assert first.work == pytest.approx(3 * particles * steps + CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration)
+    assert budget.fits(first)  # nothing measured yet: the first batch always starts
+    budget.ran(first)
+    assert budget.estimate(group, group).work == pytest.approx(particles * steps)  # calibrated now
+    result_path(key, tmp_path).parent.mkdir(parents=True)
+    result_path(key, tmp_path).write_text("{}")
+    assert TimeBudget(60, calibrate=True, cache_dir=tmp_path).estimate(group, group).work == pytest.approx(particles * steps)
+    # at the rate of the batch it ran (its work over the seconds since the budget began): a batch 1e9 times
+    # larger ends past 60 s, one 1e9 times smaller within them
+    assert not budget.fits(BatchWork(first.work * 1e9, None)) and budget.fits(BatchWork(first.work * 1e-9, None))
 
 
 @pytest.fixture(scope="module")

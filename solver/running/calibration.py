@@ -112,6 +112,11 @@ def cache_key(empty: Config) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+def result_path(key: str, cache_dir: str | Path | None = None) -> Path:
+    """Where the calibration of cache key ``key`` is kept (CACHE/calibration/<key>.json)."""
+    return Path(cache_dir or output.default_cache_dir()) / "calibration" / f"{key}.json"
+
+
 def next_scale(iterations: list[dict], target_m: float) -> float:
     """The next design-height scale from the runs so far (see the module docstring), within SCALE_RANGE."""
     last = iterations[-1]
@@ -145,7 +150,7 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
         raise ValueError(f"max_iterations must be >= 1, got {max_iterations!r}")
     empty = empty_tank_config(cfg)
     key = cache_key(empty)
-    path = Path(cache_dir or output.default_cache_dir()) / "calibration" / f"{key}.json"
+    path = result_path(key, cache_dir)
     if path.is_file():
         stored = json.loads(path.read_text())
         reuse = (stored["converged"] and stored["tolerance"] <= tolerance) or (

@@ -1,6 +1,6 @@
 """What a case grid would cost on one GPU, projected from one measured case.
 
-    python benchmarks/grid_cost.py configs/paper/grid.yaml [--cfl 0.4] [--out TABLE.csv]
+    python benchmarks/grid_cost.py configs/paper/grid.yaml [--cfl 0.4] [--set KEY=VALUE ...] [--out TABLE.csv]
 
 Each batch of the grid (the cases that differ only in their damping, as ``owsc sweep`` groups them) is
 laid out without being stepped, for its particles per tank. Its steps are the measured case's, scaled by
@@ -58,26 +58,29 @@ def batch_key(run: GridRun) -> tuple:
     return run.config_path, tuple(o for o in run.overrides if not o.startswith("pto.damping="))
 
 
-def tank_cost(cfg, cfl: float | None, step_factor: float) -> tuple[int, float]:
-    """(particles per tank, estimated steps) of one config, laid out and not stepped."""
+def tank_work(cfg, cfl: float | None = None) -> tuple[int, float]:
+    """(particles per tank, sound-bound steps) of one config, laid out and not stepped."""
     scene = build_scene(cfg)
-    return len(scene.layout.kind), step_factor * sound_bound_steps(scene.config, cfl)
+    return len(scene.layout.kind), sound_bound_steps(scene.config, cfl)
 
 
-def empty_tank(cfg):
-    """(calibration cache key, empty-tank config) of a case, or None where its runs are too short to calibrate."""
+def calibration_work(cfg, cfl: float | None = None) -> tuple[str, float] | None:
+    """(calibration cache key, particles x sound-bound steps of one run of the empty tank) of a case, or
+    None where its runs are too short to calibrate."""
     try:
         empty = empty_tank_config(cfg)
     except ConfigError:
         return None
-    return cache_key(empty), empty
+    particles, steps = tank_work(empty, cfl)
+    return cache_key(empty), particles * steps
 
 
 def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, reference=REFERENCE_CASE,
             reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
             reference_tank_s: float = REFERENCE_TANK_S,
-            reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S) -> list[dict]:
-    """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds."""
+            reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=()) -> list[dict]:
+    """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds; ``overrides``
+    (KEY=VALUE, as ``owsc sweep --set``) on top of every case."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
     per_particle_step = reference_tank_s / (reference_particles * reference_steps)
@@ -87,18 +90,18 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, refe
         batches.setdefault(batch_key(run), []).append(run)
     rows, calibrated = [], set()
     for key, runs in batches.items():
-        cfg = load_config(key[0], list(key[1]))
-        particles, steps = tank_cost(cfg, cfl, step_factor)
+        cfg = load_config(key[0], list(key[1]) + list(overrides))
+        particles, bound_steps = tank_work(cfg, cfl)
+        steps = step_factor * bound_steps
         work = particles * steps
-        empty = empty_tank(cfg) if calibration_runs else None
-        if empty is None:
+        calibration = calibration_work(cfg, cfl) if calibration_runs else None
+        if calibration is None:
             calibration_s = None if calibration_runs else 0.0
-        elif empty[0] in calibrated:
+        elif calibration[0] in calibrated:
             calibration_s = 0.0
         else:
-            calibrated.add(empty[0])
-            empty_particles, empty_steps = tank_cost(empty[1], cfl, step_factor)
-            calibration_s = calibration_runs * empty_particles * empty_steps * calibration_per_particle_step
+            calibrated.add(calibration[0])
+            calibration_s = calibration_runs * calibration[1] * step_factor * calibration_per_particle_step
         rows.append({
             "batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
             "steps_estimated": round(steps), "tank_gpu_s": work * per_particle_step,
@@ -114,6 +117,8 @@ def main(argv=None) -> int:
     ap.add_argument("--cfl", type=float, default=None, help="project the grid at this sph.cfl (default: each config's)")
     ap.add_argument("--calibration-runs", type=int, default=2, help="empty-tank runs a batch's calibration takes")
     ap.add_argument("--calibrated", action="store_true", help="the calibrations are cached: count none")
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="config override on top of every case, as owsc sweep --set (repeatable)")
     ap.add_argument("--out", default=None, help="also write the rows to this CSV file")
     a = ap.parse_args(argv)
     if a.cfl is not None and not (math.isfinite(a.cfl) and a.cfl > 0):
@@ -122,7 +127,10 @@ def main(argv=None) -> int:
         ap.error(f"argument --calibration-runs: must be 0 or more, got {a.calibration_runs}")
     if not Path(a.grid).is_file():
         ap.error(f"grid file {a.grid} does not exist")
-    rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs)
+    try:
+        rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides)
+    except ValueError as e:  # solver.ConfigError of a bad --set
+        ap.error(str(e))
     for r in rows:
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
               f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank")

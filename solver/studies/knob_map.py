@@ -57,7 +57,8 @@ COMMON = [
     ("boundary-extrapolated-fs-1.9", ["sph.boundary_density=extrapolated", "sph.shifting.free_surface_threshold=1.9"]),
 ]
 FLAP_ONLY = [
-    ("hdp-10", ["waves.height_over_dp=10"]), ("hdp-20", ["waves.height_over_dp=20"]),
+    ("hdp-10", ["waves.height_over_dp=10"]), ("hdp-12.5", ["waves.height_over_dp=12.5"]),  # (12.5/15)^3 = 0.58 of the cost
+    ("hdp-20", ["waves.height_over_dp=20"]),
     ("paddle-to-flap-1.5L", ["waves.structure_distance_wavelengths=1.5"]),
     ("paddle-to-flap-1L", ["waves.structure_distance_wavelengths=1.0"]),
     ("flap-to-damping-0.5L", ["waves.structure_to_damping_wavelengths=0.5"]),

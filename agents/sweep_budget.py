@@ -1,0 +1,69 @@
+"""``owsc sweep --time-budget-s S``: start no batch that would end past S seconds of the sweep's wall time.
+
+A batch's work is its tanks x particles per tank x the sound-bound steps of its run
+(solver.studies.grid_cost.tank_work: the run's simulated time over CFL h / c0, which sets the step of
+these scenes), plus, where its layout's wave calibration is neither cached nor made earlier in this sweep,
+that calibration's runs of the empty tank, each weighted by the measured ratio of a run alone to a tank in a
+batch (grid_cost's reference case). The sweep's rate is its wall seconds so far over the work of the
+batches it ran; the next batch starts only if now + its work x that rate stays within the budget. The first
+batch always starts (nothing is measured yet), so a budget shorter than one batch runs one batch.
+
+This is what fills a device call of fixed length with whole batches: a batch stopped by the call's end
+would leave a checkpoint behind on a machine that is then given back.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from solver.running.calibration import result_path
+from solver.studies import grid_cost
+
+CALIBRATION_RUNS = 2  # a layout's calibration: two runs in every measured case (RESULTS.md, the WC4 sweeps)
+# Seconds of a calibration run alone per second of one tank in a batch, at equal particles and steps.
+CALIBRATION_OVER_BATCHED = grid_cost.REFERENCE_CALIBRATION_RUN_S / grid_cost.REFERENCE_TANK_S
+
+
+@dataclass(frozen=True)
+class BatchWork:
+    work: float  # tank particle-steps at the batched rate, its calibration included where it runs one
+    calibration_key: str | None  # the layout's calibration (None: not calibrated or too short to be)
+
+
+class TimeBudget:
+    """Decides, batch by batch, whether the next one fits in ``budget_s`` of wall time from its start."""
+
+    def __init__(self, budget_s: float, calibrate: bool, cache_dir=None):
+        self.budget_s, self.calibrate, self.cache_dir = float(budget_s), bool(calibrate), cache_dir
+        self.start_s = time.perf_counter()
+        self.work_done = 0.0
+        self.calibrated: set[str] = set()  # calibration keys made in this sweep
+
+    def estimate(self, batch, group) -> BatchWork:
+        """The work of ``batch`` (cases of ``group``, one layout)."""
+        particles, steps = grid_cost.tank_work(group[0].cfg)
+        work, key = len(batch) * particles * steps, None
+        if self.calibrate:
+            calibration = grid_cost.calibration_work(group[0].cfg)
+            if calibration is not None:
+                key = calibration[0]
+                if key not in self.calibrated and not result_path(key, self.cache_dir).is_file():
+                    work += CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration[1]
+        return BatchWork(work, key)
+
+    def elapsed_s(self) -> float:
+        return time.perf_counter() - self.start_s
+
+    def fits(self, batch: BatchWork) -> bool:
+        """Whether ``batch`` ends within the budget at the rate measured so far (yes for the first)."""
+        if self.work_done <= 0:
+            return True
+        elapsed = self.elapsed_s()
+        return elapsed + batch.work * elapsed / self.work_done <= self.budget_s
+
+    def ran(self, batch: BatchWork) -> None:
+        """Counts a finished batch (and its layout's calibration as made)."""
+        self.work_done += batch.work
+        if batch.calibration_key is not None:
+            self.calibrated.add(batch.calibration_key)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One device call (about 6-7 minutes on an H100): the runs that decide what the paper grid costs.
+# The runs that decide what the paper grid costs, in one or two device calls (about 4 minutes each on an H100).
 #   1. The knob map on the WC4 single flap at H/dp 15 with configs/paper's DBC walls and the sealed
 #      paddle: baseline, Verlet (after its step fix), H/dp 12.5 (0.58 of the cost, if within 2 %) and half
 #      the speed of sound (half the steps; +0.5 % with extrapolated walls).
@@ -7,9 +7,12 @@
 #      speed of sound (a quarter of the steps), the cheapest settings the grid could use.
 #   3. The WC4 rectangular single-flap layout through owsc sweep, calibrated (its six dampings in one
 #      batch): nu = 80 stopped there when the walls stood 3 H above the still water; they stand 4 H now.
-# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh
-# Writes to $OUT: knob_map.tgz, knob_map_cfl0.4.tgz, sweep_wc4.tgz (no VTK, no particle files) and log.txt.
+# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|all]   (default all: 1-3)
+# Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), log.txt; no VTK,
+# no particle files.
 set -uo pipefail
+part=${1:-all}
+case $part in maps|sweep|all) ;; *) echo "usage: $0 [maps|sweep|all]" >&2; exit 2;; esac
 export PYTHONUNBUFFERED=1
 work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
@@ -17,16 +20,19 @@ exec > >(tee "$OUT/log.txt") 2>&1
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 quiet() { grep -v "^Module\|^Warp\|CUDA Toolkit\|Devices:\|\"cpu\"\|\"cuda:0\"\|Kernel cache\|/root/.cache"; }
 
-python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km" --set paddle.hinge_seal=true \
-  --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet
-python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km_cfl0.4" --set paddle.hinge_seal=true \
-  --set sph.cfl=0.4 --only baseline hdp-12.5 sound-5 2>&1 | quiet
-python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
-  --out "$work/sweep" --cache-dir "$work/cache" --no-progress 2>&1 | quiet
-cp -r "$work/cache/calibration" "$work/sweep/" 2>/dev/null
-
 pack() { tar czf "$OUT/$1" --exclude=vtk --exclude='particles*.npz' --exclude='checkpoint*' -C "$work" "$2"; }
-pack knob_map.tgz km
-pack knob_map_cfl0.4.tgz km_cfl0.4
-pack sweep_wc4.tgz sweep
+if [ "$part" != sweep ]; then
+  python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km" --set paddle.hinge_seal=true \
+    --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet
+  python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km_cfl0.4" --set paddle.hinge_seal=true \
+    --set sph.cfl=0.4 --only baseline hdp-12.5 sound-5 2>&1 | quiet
+  pack knob_map.tgz km
+  pack knob_map_cfl0.4.tgz km_cfl0.4
+fi
+if [ "$part" != maps ]; then
+  python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
+    --out "$work/sweep" --cache-dir "$work/cache" --no-progress 2>&1 | quiet
+  cp -r "$work/cache/calibration" "$work/sweep/" 2>/dev/null
+  pack sweep_wc4.tgz sweep
+fi
 ls -la "$OUT"

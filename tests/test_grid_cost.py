@@ -52,9 +52,37 @@ def test_overrides_apply_to_every_case():
         assert c["particles_per_tank"] < f["particles_per_tank"] and c["steps_estimated"] < f["steps_estimated"]
 
 
+def test_a_sweep_table_against_the_projection(tmp_path, capsys):
+    """--table: the cases a sweep table holds are done (their measured seconds against this projection),
+    the others left, with a calibration only for a layout none of whose cases is done."""
+    grid = tmp_path / "grid.yaml"  # as above (6 s runs, single + dual, two shapes) with two dampings
+    grid.write_text(f"base: {TINY_SINGLE[0]}\naxes:\n  pto.damping: [0.5, 2.0]\n  flaps.shape: [rectangular, diamond]\n"
+                    "layouts:\n  single:\n    flaps.count: 1\n    run.duration_s: 6\n"
+                    "  dual:\n    flaps.count: 2\n    flaps.spacing_wavelengths: 0.5\n    run.duration_s: 6\n")
+    names = [r["batch"] for r in grid_cost.project(str(grid), calibration_runs=0, reference=TINY_SINGLE)]
+    assert names == ["single_shape-rectangular", "single_shape-diamond", "dual_shape-rectangular", "dual_shape-diamond"]
+    table = tmp_path / "results.csv"  # the diamond single flap's two cases, 10 and 12 s a tank
+    table.write_text('"case","wall_time_per_tank_s"\n"single_damping-0.5_shape-diamond",10.0\n'
+                     '"single_damping-2_shape-diamond",12.0\n')
+    kw = dict(reference=TINY_SINGLE, reference_particles=1000, reference_steps=500, reference_tank_s=2.0,
+              reference_calibration_run_s=3.0)
+    plain = {r["batch"]: r for r in grid_cost.project(str(grid), **kw)}
+    rows = {r["batch"]: r for r in grid_cost.project(str(grid), done=grid_cost.table_times(table), **kw)}
+    diamond, rectangular = rows["single_shape-diamond"], rows["single_shape-rectangular"]
+    assert diamond["cases_done"] == 2 and diamond["done_gpu_s"] == pytest.approx(22.0)
+    assert diamond["done_projected_gpu_s"] == pytest.approx(2 * diamond["tank_gpu_s"]) and diamond["left_gpu_s"] == 0
+    # the rectangular single flap is left, and its calibration (the diamond's too) is made already
+    assert rectangular["cases_done"] == 0 and rectangular["left_gpu_s"] == pytest.approx(2 * rectangular["tank_gpu_s"])
+    dual = rows["dual_shape-rectangular"]  # the dual layout: nothing done, its calibration still to make
+    assert dual["left_gpu_s"] == pytest.approx(2 * dual["tank_gpu_s"] + plain["dual_shape-rectangular"]["calibration_gpu_s"])
+    assert grid_cost.main([str(grid), "--table", str(table)]) == 0
+    assert "2 of 8 cases done in 0.01 GPU-hours measured" in capsys.readouterr().out
+
+
 @pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--cfl", "nan"], "--cfl"),
                                          (["--calibration-runs", "-1"], "--calibration-runs"),
                                          (["--set", "sph.bogus=1"], "'sph.bogus': unknown key"),
+                                         (["--table", "missing.parquet"], "--table: no such file"),
                                          ([], "does not exist")])
 def test_bad_arguments_name_the_field(args, field, capsys, tmp_path):
     grid = TINY_GRID if args else str(tmp_path / "missing.yaml")

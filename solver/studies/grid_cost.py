@@ -1,6 +1,7 @@
 """What a case grid would cost on one GPU, projected from one measured case.
 
     python benchmarks/grid_cost.py configs/paper/grid.yaml [--cfl 0.4] [--set KEY=VALUE ...] [--out TABLE.csv]
+        [--table SWEEP/results.parquet]
 
 Each batch of the grid (the cases that differ only in their damping, as ``owsc sweep`` groups them) is
 laid out without being stepped, for its particles per tank. Its steps are the measured case's, scaled by
@@ -19,6 +20,11 @@ the batch of six dampings (its steps are those of the knob map's sealed DBC sing
 3 H above the still water; at 4 H the same tank has 81,231 particles). The projection is no measurement: it
 assumes every case steps at that case's rate per particle-step, which larger batches and tanks beat and
 smaller ones miss.
+
+``--table`` reads an ``owsc sweep`` table of the grid: its cases are done, their measured GPU seconds
+(``wall_time_per_tank_s``, calibrations not included) set beside this projection of the same cases, and the
+rest is projected as left, in projected hours and at the measured over projected ratio: where a grid run in
+pieces stands.
 """
 
 from __future__ import annotations
@@ -78,9 +84,13 @@ def calibration_work(cfg, cfl: float | None = None) -> tuple[str, float] | None:
 def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, reference=REFERENCE_CASE,
             reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
             reference_tank_s: float = REFERENCE_TANK_S,
-            reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=()) -> list[dict]:
+            reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=(),
+            done: dict[str, float] | None = None) -> list[dict]:
     """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds; ``overrides``
-    (KEY=VALUE, as ``owsc sweep --set``) on top of every case."""
+    (KEY=VALUE, as ``owsc sweep --set``) on top of every case. With ``done`` (case name -> measured GPU
+    seconds a tank, a sweep table's ``wall_time_per_tank_s``), each row also has ``cases_done``,
+    ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases) and ``left_gpu_s``
+    (the projection of its other cases, with its calibration unless a done case shares that calibration)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
     per_particle_step = reference_tank_s / (reference_particles * reference_steps)
@@ -88,13 +98,15 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, refe
     batches: OrderedDict[tuple, list[GridRun]] = OrderedDict()
     for run in expand_grid(grid):
         batches.setdefault(batch_key(run), []).append(run)
-    rows, calibrated = [], set()
+    laid_out = []  # per batch: its runs, particles, steps, calibration (key, work) or None
     for key, runs in batches.items():
         cfg = load_config(key[0], list(key[1]) + list(overrides))
         particles, bound_steps = tank_work(cfg, cfl)
-        steps = step_factor * bound_steps
-        work = particles * steps
-        calibration = calibration_work(cfg, cfl) if calibration_runs else None
+        laid_out.append((runs, particles, step_factor * bound_steps, calibration_work(cfg, cfl) if calibration_runs else None))
+    made = {c[0] for runs, _, _, c in laid_out if c is not None and done and any(r.name in done for r in runs)}
+    rows, calibrated = [], set()
+    for runs, particles, steps, calibration in laid_out:
+        tank_s = particles * steps * per_particle_step
         if calibration is None:
             calibration_s = None if calibration_runs else 0.0
         elif calibration[0] in calibrated:
@@ -102,13 +114,34 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, refe
         else:
             calibrated.add(calibration[0])
             calibration_s = calibration_runs * calibration[1] * step_factor * calibration_per_particle_step
-        rows.append({
-            "batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
-            "steps_estimated": round(steps), "tank_gpu_s": work * per_particle_step,
-            "cases_gpu_s": len(runs) * work * per_particle_step,
-            "calibration_gpu_s": calibration_s,
-        })
+        row = {"batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
+               "steps_estimated": round(steps), "tank_gpu_s": tank_s, "cases_gpu_s": len(runs) * tank_s,
+               "calibration_gpu_s": calibration_s}
+        if done is not None:
+            finished = [r.name for r in runs if r.name in done]
+            pending_calibration = calibration_s if calibration is None or calibration[0] not in made else 0.0
+            row.update({"cases_done": len(finished), "done_gpu_s": sum(done[n] for n in finished),
+                        "done_projected_gpu_s": len(finished) * tank_s,
+                        "left_gpu_s": (len(runs) - len(finished)) * tank_s + (pending_calibration or 0.0)})
+        rows.append(row)
     return rows
+
+
+def table_times(path) -> dict[str, float]:
+    """Case name -> ``wall_time_per_tank_s`` of an ``owsc sweep`` table (Parquet or CSV), healthy rows or not."""
+    path = Path(path)
+    if path.suffix == ".csv":
+        import csv
+
+        with path.open(newline="") as f:
+            rows = [{"case": r["case"], "wall_time_per_tank_s": float(r["wall_time_per_tank_s"] or "nan")}
+                    for r in csv.DictReader(f)]
+    else:
+        import pyarrow.parquet as pq
+
+        rows = pq.read_table(path, columns=["case", "wall_time_per_tank_s"]).to_pylist()
+    return {r["case"]: r["wall_time_per_tank_s"] for r in rows
+            if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
 
 def main(argv=None) -> int:
@@ -119,6 +152,8 @@ def main(argv=None) -> int:
     ap.add_argument("--calibrated", action="store_true", help="the calibrations are cached: count none")
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                     help="config override on top of every case, as owsc sweep --set (repeatable)")
+    ap.add_argument("--table", default=None, help="an owsc sweep table of this grid (results.parquet or .csv): "
+                                                  "its cases' measured GPU time against the projection, and what is left")
     ap.add_argument("--out", default=None, help="also write the rows to this CSV file")
     a = ap.parse_args(argv)
     if a.cfl is not None and not (math.isfinite(a.cfl) and a.cfl > 0):
@@ -127,8 +162,16 @@ def main(argv=None) -> int:
         ap.error(f"argument --calibration-runs: must be 0 or more, got {a.calibration_runs}")
     if not Path(a.grid).is_file():
         ap.error(f"grid file {a.grid} does not exist")
+    done = None
+    if a.table is not None:
+        if not Path(a.table).is_file():
+            ap.error(f"argument --table: no such file {a.table}")
+        try:
+            done = table_times(a.table)
+        except (KeyError, ValueError, OSError) as e:  # not a sweep table
+            ap.error(f"argument --table: {a.table} is not an owsc sweep table ({e})")
     try:
-        rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides)
+        rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done)
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
     for r in rows:
@@ -142,6 +185,17 @@ def main(argv=None) -> int:
           f"{cases + calib:.2f} GPU-hours (projected from the H100 case in this module's docstring)")
     if uncalibrated:
         print(f"{uncalibrated} batches' runs are too short to calibrate (run.duration_s): no calibration counted for them")
+    if done is not None:
+        n_done = sum(r["cases_done"] for r in rows)
+        measured, projected = sum(r["done_gpu_s"] for r in rows), sum(r["done_projected_gpu_s"] for r in rows)
+        unknown = len(set(done) - {run.name for run in expand_grid(a.grid)})
+        left = sum(r["left_gpu_s"] for r in rows) / 3600
+        ratio = measured / projected if projected > 0 else float("nan")
+        print(f"{a.table}: {n_done} of {n} cases done in {measured / 3600:.2f} GPU-hours measured (their batches' wall "
+              f"time, calibrations not included), {projected / 3600:.2f} projected: measured / projected = {ratio:.3f}; "
+              f"left: {n - n_done} cases, {left:.2f} GPU-hours projected"
+              + (f", {left * ratio:.2f} at the measured ratio" if math.isfinite(ratio) else "")
+              + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
     if a.out:
         output.write_csv(Path(a.out), rows)
     return 0

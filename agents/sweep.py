@@ -331,6 +331,8 @@ def local_batches(work, settings: dict, stop, budget=None, left: list | None = N
     """The rows of each (batch, group) of ``work`` in turn, run here (run_layout_batch). With ``budget``
     (agents.sweep_budget.TimeBudget), stops before the first batch that would end past it and puts it and
     the rest in ``left``."""
+    if budget is not None and left is None:
+        raise ValueError("local_batches: a budget needs a list for the batches it leaves")
     for k, (batch, group) in enumerate(work):
         estimate = budget.estimate(batch, group) if budget is not None else None
         if estimate is not None and not budget.fits(estimate):
@@ -402,6 +404,7 @@ def _open_out(out: Path, meta: dict, parser) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    started_s = time.perf_counter()  # the time budget counts from here: a device call's clock runs from its start
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = _parser()
     args = parser.parse_args(argv)
@@ -485,7 +488,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.time_budget_s is not None:
         from .sweep_budget import TimeBudget
 
-        budget = TimeBudget(args.time_budget_s, args.calibrate, args.cache_dir)
+        budget = TimeBudget(args.time_budget_s, args.calibrate, args.cache_dir, start_s=started_s)
     # Local: SIGTERM and SIGINT stop at a checkpoint. Ray: signals act as always, and a lost worker's
     # batch is retried whole (agents.sweep_ray).
     with (StopSignals() if args.backend == "local" else contextlib.nullcontext()) as stop:
@@ -517,7 +520,8 @@ def main(argv: list[str] | None = None) -> int:
             return e.exit_code
     if bar is not None:
         bar.close()
-    remove_finished_checkpoints(out, rows.keys())
+    # Not the cases left by the budget: those to retry still have their old rows, and maybe a checkpoint.
+    remove_finished_checkpoints(out, set(rows) - {c.name for b, _ in left for c in b})
     diverged = sorted(n for n in chosen if n in rows and rows[n]["diverged"])
     waiting = sum(len(b) for b, _ in left)
     print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran - waiting} from the table"
@@ -528,6 +532,9 @@ def main(argv: list[str] | None = None) -> int:
               f"({budget.elapsed_s():.0f} s so far): {waiting} cases in {len(left)} batch{'es' * (len(left) != 1)} left; "
               f"resume: {command}",
               file=sys.stderr)
+        if args.retry_diverged:
+            print("owsc sweep: note: with --retry-diverged the resumed sweep runs every diverged row again, those "
+                  "retried now too; leave it out to run only the cases left", file=sys.stderr)
         return EXIT_BUDGET
     return 1 if diverged else 0
 

@@ -34,9 +34,10 @@ class BatchWork:
 class TimeBudget:
     """Decides, batch by batch, whether the next one fits in ``budget_s`` of wall time from its start."""
 
-    def __init__(self, budget_s: float, calibrate: bool, cache_dir=None):
+    def __init__(self, budget_s: float, calibrate: bool, cache_dir=None, start_s: float | None = None):
+        """``start_s``: the time.perf_counter() the budget counts from (default now)."""
         self.budget_s, self.calibrate, self.cache_dir = float(budget_s), bool(calibrate), cache_dir
-        self.start_s = time.perf_counter()
+        self.start_s = time.perf_counter() if start_s is None else float(start_s)
         self.work_done = 0.0
         self.calibrated: set[str] = set()  # calibration keys made in this sweep
 
@@ -48,6 +49,7 @@ class TimeBudget:
             calibration = grid_cost.calibration_work(group[0].cfg)
             if calibration is not None:
                 key = calibration[0]
+                # a cached result counts as made (calibrate() may still run again under a stricter tolerance)
                 if key not in self.calibrated and not result_path(key, self.cache_dir).is_file():
                     work += CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration[1]
         return BatchWork(work, key)

@@ -7,7 +7,8 @@
 #      speed of sound (a quarter of the steps), the cheapest settings the grid could use.
 #   3. The WC4 rectangular single-flap layout through owsc sweep, calibrated (its six dampings in one
 #      batch): nu = 80 stopped there when the walls stood 3 H above the still water; they stand 4 H now.
-# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|all]   (default all: 1-3)
+# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|all]   (default all: 1-3, about
+# 8-9 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), log.txt; no VTK,
 # no particle files.
 set -uo pipefail
@@ -18,21 +19,25 @@ work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
 exec > >(tee "$OUT/log.txt") 2>&1
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
+status=0  # the first failing step's exit code; the script goes on with the others
+keep() { local rc=${PIPESTATUS[0]}; if [ "$rc" -ne 0 ] && [ "$status" -eq 0 ]; then status=$rc; fi; }
 quiet() { grep -v "^Module\|^Warp\|CUDA Toolkit\|Devices:\|\"cpu\"\|\"cuda:0\"\|Kernel cache\|/root/.cache"; }
 
 pack() { tar czf "$OUT/$1" --exclude=vtk --exclude='particles*.npz' --exclude='checkpoint*' -C "$work" "$2"; }
 if [ "$part" != sweep ]; then
   python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km" --set paddle.hinge_seal=true \
-    --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet
+    --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet; keep
   python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km_cfl0.4" --set paddle.hinge_seal=true \
-    --set sph.cfl=0.4 --only baseline hdp-12.5 sound-5 2>&1 | quiet
+    --set sph.cfl=0.4 --only baseline hdp-12.5 sound-5 2>&1 | quiet; keep
   pack knob_map.tgz km
   pack knob_map_cfl0.4.tgz km_cfl0.4
 fi
 if [ "$part" != maps ]; then
   python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
-    --out "$work/sweep" --cache-dir "$work/cache" --no-progress 2>&1 | quiet
+    --out "$work/sweep" --cache-dir "$work/cache" --no-progress 2>&1 | quiet; keep
   cp -r "$work/cache/calibration" "$work/sweep/" 2>/dev/null
   pack sweep_wc4.tgz sweep
 fi
 ls -la "$OUT"
+echo "exit $status (the first failing step's; the sweep exits 1 where a case diverged)"
+exit "$status"

@@ -10,9 +10,13 @@
 #   GRID    e.g. configs/paper/grid.yaml; the options go to owsc sweep (e.g. --calibrate --only 'single_*';
 #           give the same ones every call: they are part of the sweep).
 # Writes to $OUT: results.parquet, results.csv, sweep.json, calibration.tgz and sweep.log. Copy the first
-# four into STORE and commit them before the next call. The sweep runs on ${DEVICE:-cuda}; exit 3 from owsc sweep means cases are left for the next call, 0 that none are.
-# A hard stop 60 s after the budget (SIGTERM: the sweep stops at the end of its control interval) keeps the
-# call inside its limit; a batch stopped that way is lost with the machine and runs again next time.
+# four into STORE and commit them before the next call. The sweep runs on ${DEVICE:-cuda}. Exit codes are
+# owsc sweep's: 3 cases are left for the next call, 0 none are, 1 none are and some diverged (their rows
+# say how), 2 bad input, 143 stopped by the hard stop. --retry-diverged runs every diverged row again on
+# every call that has it: give it to one call, not to all.
+# A hard stop 60 s after the budget (SIGTERM: the sweep stops at the end of its control interval; SIGKILL 30 s
+# later) keeps the call inside its limit; a batch stopped that way is lost with the machine and runs again
+# next time.
 set -uo pipefail
 store=${1:?STORE folder}; grid=${2:?GRID file}; budget=${3:?BUDGET_S}; shift 3
 export PYTHONUNBUFFERED=1
@@ -23,8 +27,9 @@ for f in results.parquet results.csv sweep.json; do
 done
 if [ -f "$store/calibration.tgz" ]; then tar xzf "$store/calibration.tgz" -C "$work/cache"; fi
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || true
-hard=$(python3 -c "import math; print(math.ceil($budget + 60))")
-timeout -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
+case $budget in ''|*[!0-9.]*|*.*.*) echo "BUDGET_S must be a number of seconds, got '$budget'" >&2; exit 2;; esac
+hard=$(python3 -c "import math; print(math.ceil(float('$budget') + 60))")
+timeout --preserve-status -k 30 -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
   --out "$work/sweep" --cache-dir "$work/cache" --time-budget-s "$budget" "$@" 2>&1 | grep -v "^Module" > "$OUT/sweep.log"
 rc=${PIPESTATUS[0]}
 tail -20 "$OUT/sweep.log"

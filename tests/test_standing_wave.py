@@ -71,7 +71,7 @@ def test_verlet_keeps_the_standing_wave(tmp_path):
     runs the three periods like the symplectic scheme: period -5.06 % against -4.93 %, loss 15.3 % a
     period against 14.8 % (benchmarks/RESULTS.md, "Verlet on the CPU's knob maps after its step fix")."""
     s = run_case(load_config(CONFIG, ["sph.integrator=verlet"]), tmp_path / "verlet", device="cpu")
-    assert not s["diverged"] and s["crossings"] >= 5
+    assert s["integrator"] == "verlet" and not s["diverged"] and s["crossings"] >= 5
     assert abs(s["period_error"]) < 0.06  # the symplectic run's bound at this resolution
     assert s["decay_per_period_viscous_estimate"] < s["decay_per_period"] < 0.2
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runs that decide what the paper grid costs, in one or two device calls (about 4 minutes each on an H100).
+# The runs that decide what the paper grid costs, in two device calls (about 4 and 6 minutes on an H100).
 #   1. The knob map on the WC4 single flap at H/dp 15 with configs/paper's DBC walls and the sealed
 #      paddle: baseline, Verlet (after its step fix), H/dp 12.5 (0.58 of the cost, if within 2 %) and half
 #      the speed of sound (half the steps; +0.5 % with extrapolated walls).
@@ -7,8 +7,9 @@
 #      speed of sound (a quarter of the steps), the cheapest settings the grid could use.
 #   3. The WC4 rectangular single-flap layout through owsc sweep, calibrated (its six dampings in one
 #      batch): nu = 80 stopped there when the walls stood 3 H above the still water; they stand 4 H now.
+#      Then the same at CFL 0.4 (its own calibration): does CFL 0.4 hold over the dampings?
 # Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|all]   (default all: 1-3, about
-# 8-9 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
+# 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), log.txt; no VTK,
 # no particle files.
 set -uo pipefail
@@ -23,7 +24,7 @@ status=0  # the first failing step's exit code; the script goes on with the othe
 keep() { local rc=${PIPESTATUS[0]}; if [ "$rc" -ne 0 ] && [ "$status" -eq 0 ]; then status=$rc; fi; }
 quiet() { grep -v "^Module\|^Warp\|CUDA Toolkit\|Devices:\|\"cpu\"\|\"cuda:0\"\|Kernel cache\|/root/.cache"; }
 
-pack() { tar czf "$OUT/$1" --exclude=vtk --exclude='particles*.npz' --exclude='checkpoint*' -C "$work" "$2"; }
+pack() { local name=$1; shift; tar czf "$OUT/$name" --exclude=vtk --exclude='particles*.npz' --exclude='checkpoint*' -C "$work" "$@"; }
 if [ "$part" != sweep ]; then
   python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km" --set paddle.hinge_seal=true \
     --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet; keep
@@ -35,8 +36,10 @@ fi
 if [ "$part" != maps ]; then
   python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
     --out "$work/sweep" --cache-dir "$work/cache" --no-progress 2>&1 | quiet; keep
+  python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
+    --set sph.cfl=0.4 --out "$work/sweep_cfl0.4" --cache-dir "$work/cache" --no-progress 2>&1 | quiet; keep
   cp -r "$work/cache/calibration" "$work/sweep/" 2>/dev/null
-  pack sweep_wc4.tgz sweep
+  pack sweep_wc4.tgz sweep sweep_cfl0.4
 fi
 ls -la "$OUT"
 echo "exit $status (the first failing step's; the sweep exits 1 where a case diverged)"

@@ -20,7 +20,6 @@ from dataclasses import dataclass
 from solver.running.calibration import result_path
 from solver.studies import grid_cost
 
-CALIBRATION_RUNS = 2  # a layout's calibration: two runs in every measured case (RESULTS.md, the WC4 sweeps)
 # Seconds of a calibration run alone per second of one tank in a batch, at equal particles and steps.
 CALIBRATION_OVER_BATCHED = grid_cost.REFERENCE_CALIBRATION_RUN_S / grid_cost.REFERENCE_TANK_S
 
@@ -51,7 +50,7 @@ class TimeBudget:
                 key = calibration[0]
                 # a cached result counts as made (calibrate() may still run again under a stricter tolerance)
                 if key not in self.calibrated and not result_path(key, self.cache_dir).is_file():
-                    work += CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration[1]
+                    work += grid_cost.CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration[1]
         return BatchWork(work, key)
 
     def elapsed_s(self) -> float:

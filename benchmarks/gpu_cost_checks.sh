@@ -11,7 +11,7 @@
 # Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|all]   (default all: 1-3, about
 # 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), log.txt; no VTK,
-# no particle files.
+# no npz files (particles, checkpoints, warm starts).
 set -uo pipefail
 part=${1:-all}
 case $part in maps|sweep|all) ;; *) echo "usage: $0 [maps|sweep|all]" >&2; exit 2;; esac
@@ -24,7 +24,7 @@ status=0  # the first failing step's exit code; the script goes on with the othe
 keep() { local rc=${PIPESTATUS[0]}; if [ "$rc" -ne 0 ] && [ "$status" -eq 0 ]; then status=$rc; fi; }
 quiet() { grep -v "^Module\|^Warp\|CUDA Toolkit\|Devices:\|\"cpu\"\|\"cuda:0\"\|Kernel cache\|/root/.cache"; }
 
-pack() { local name=$1; shift; tar czf "$OUT/$name" --exclude=vtk --exclude='particles*.npz' --exclude='checkpoint*' -C "$work" "$@"; }
+pack() { local name=$1; shift; tar czf "$OUT/$name" --exclude=vtk --exclude='*.npz' -C "$work" "$@"; }
 if [ "$part" != sweep ]; then
   python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km" --set paddle.hinge_seal=true \
     --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet; keep
@@ -34,11 +34,9 @@ if [ "$part" != sweep ]; then
   pack knob_map_cfl0.4.tgz km_cfl0.4
 fi
 if [ "$part" != maps ]; then
-  python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
-    --out "$work/sweep" --cache-dir "$work/cache" --no-progress 2>&1 | quiet; keep
-  python3 -m agents.cli sweep configs/paper/grid.yaml --only 'single_wc-4_shape-rectangular_*' --device cuda --calibrate \
-    --set sph.cfl=0.4 --out "$work/sweep_cfl0.4" --cache-dir "$work/cache" --no-progress 2>&1 | quiet; keep
-  cp -r "$work/cache/calibration" "$work/sweep/" 2>/dev/null
+  layout='single_wc-4_shape-rectangular_*'  # each run: OUTDIR/sweep (table) and OUTDIR/cache (calibration)
+  bash benchmarks/gpu_sweep_layout.sh "$work/sweep" "$layout" --calibrate 2>&1 | quiet; keep
+  bash benchmarks/gpu_sweep_layout.sh "$work/sweep_cfl0.4" "$layout" --calibrate --set sph.cfl=0.4 2>&1 | quiet; keep
   pack sweep_wc4.tgz sweep sweep_cfl0.4
 fi
 ls -la "$OUT"

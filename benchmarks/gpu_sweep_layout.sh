@@ -11,5 +11,7 @@ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 start=$(date +%s.%N)
 python3 -m agents.cli sweep configs/paper/grid.yaml --only "$pattern" --device cuda --no-progress \
   --out $o/sweep --cache-dir $o/cache "$@" 2>&1 | grep -v "^Module" | tail -30
+rc=${PIPESTATUS[0]}
 echo "wall of the whole command: $(python3 -c "import time; print(round(time.time() - $start, 1))") s"
 ls $o/sweep
+exit $rc  # owsc sweep's: 0 done, 1 a case diverged

@@ -261,7 +261,7 @@ def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp
 def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
     """The budget's estimate of a batch: tanks x particles x sound-bound steps, and, where the layout's
     calibration is neither cached nor made in this sweep, its two empty-tank runs on top."""
-    from agents.sweep_budget import CALIBRATION_OVER_BATCHED, CALIBRATION_RUNS, BatchWork, TimeBudget
+    from agents.sweep_budget import CALIBRATION_OVER_BATCHED, BatchWork, TimeBudget
     from solver.running.calibration import result_path
     from solver.studies import grid_cost
 
@@ -273,7 +273,7 @@ def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
     assert plain.work == pytest.approx(3 * particles * steps) and plain.calibration_key is None
     budget = TimeBudget(60, calibrate=True, cache_dir=tmp_path)
     first = budget.estimate(group * 3, group)
-    assert first.work == pytest.approx(3 * particles * steps + CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration)
+    assert first.work == pytest.approx(3 * particles * steps + grid_cost.CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration)
     assert budget.fits(first)  # nothing measured yet: the first batch always starts
     budget.ran(first)
     assert budget.estimate(group, group).work == pytest.approx(particles * steps)  # calibrated now

@@ -79,9 +79,9 @@ def _clock_rows(value: np.ndarray, n_tanks: int) -> np.ndarray:
     is a single row for every tank, and one written before the clock kept dt_prev gets dt_prev = 0 (the
     next Verlet step then leaps over 2 dt, as it did)."""
     value = np.atleast_2d(value)
-    if value.shape[0] == 1 and n_tanks > 1 and value.ndim == 2:
+    if value.shape[0] == 1 and n_tanks > 1:
         value = np.tile(value, (n_tanks, 1))
-    if value.ndim == 2 and value.shape[1] < CLOCK_COLUMNS:
+    if value.shape[1] < CLOCK_COLUMNS:
         value = np.hstack([value, np.zeros((value.shape[0], CLOCK_COLUMNS - value.shape[1]))])
     return value
 

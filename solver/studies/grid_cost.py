@@ -49,6 +49,7 @@ REFERENCE_PARTICLES = 81_081
 REFERENCE_STEPS = 106_970
 REFERENCE_TANK_S = 25.28  # GPU seconds a tank, six tanks in one batch (H100)
 REFERENCE_CALIBRATION_RUN_S = 44.5  # GPU seconds of one empty-tank run, alone (H100)
+CALIBRATION_RUNS = 2  # runs a layout's calibration takes: two in every measured case (RESULTS.md, the WC4 sweeps)
 
 
 def sound_bound_steps(cfg, cfl: float | None = None) -> float:
@@ -81,7 +82,7 @@ def calibration_work(cfg, cfl: float | None = None) -> tuple[str, float] | None:
     return cache_key(empty), particles * steps
 
 
-def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, reference=REFERENCE_CASE,
+def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRATION_RUNS, reference=REFERENCE_CASE,
             reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
             reference_tank_s: float = REFERENCE_TANK_S,
             reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=(),
@@ -129,17 +130,12 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = 2, refe
 
 def table_times(path) -> dict[str, float]:
     """Case name -> ``wall_time_per_tank_s`` of an ``owsc sweep`` table (Parquet or CSV), healthy rows or not."""
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
     path = Path(path)
-    if path.suffix == ".csv":
-        import csv
-
-        with path.open(newline="") as f:
-            rows = [{"case": r["case"], "wall_time_per_tank_s": float(r["wall_time_per_tank_s"] or "nan")}
-                    for r in csv.DictReader(f)]
-    else:
-        import pyarrow.parquet as pq
-
-        rows = pq.read_table(path, columns=["case", "wall_time_per_tank_s"]).to_pylist()
+    table = pacsv.read_csv(path) if path.suffix == ".csv" else pq.read_table(path)
+    rows = table.select(["case", "wall_time_per_tank_s"]).to_pylist()
     return {r["case"]: r["wall_time_per_tank_s"] for r in rows
             if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
@@ -148,7 +144,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("grid", help="grid YAML file (e.g. configs/paper/grid.yaml)")
     ap.add_argument("--cfl", type=float, default=None, help="project the grid at this sph.cfl (default: each config's)")
-    ap.add_argument("--calibration-runs", type=int, default=2, help="empty-tank runs a batch's calibration takes")
+    ap.add_argument("--calibration-runs", type=int, default=CALIBRATION_RUNS,
+                    help=f"empty-tank runs a batch's calibration takes (default {CALIBRATION_RUNS})")
     ap.add_argument("--calibrated", action="store_true", help="the calibrations are cached: count none")
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                     help="config override on top of every case, as owsc sweep --set (repeatable)")

@@ -24,6 +24,7 @@ class BatchEpisode:
     rate_rad_s: np.ndarray
     diverged: np.ndarray  # (tanks,) bool
     divergence: list[str]
+    excluded_particles: np.ndarray | None = None  # (tanks,) at the episode's end (checks.max_excluded_fraction)
 
 
 def reset_to_phases(venv, phases) -> np.ndarray:
@@ -106,8 +107,10 @@ def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
         damping = tanks.damping_map.to_damping(obs[:, [names.index(f"damping_action_{f}") for f in range(lay.n_flaps)]])
         rec = Records([np.zeros((n, lay.n_flaps))], [damping], [obs[:, ia] * lay.angle_scale_rad],
                       [obs[:, ir] * lay.rate_scale_rad_s], np.zeros(n, bool), [""] * n)
+    excluded = None
     for k in range(rec.steps, tanks.max_steps):
         obs, _, _, truncated, infos = venv.step(policy(obs))
+        excluded = per_tank(infos, "excluded_particles", n)
         seen = obs.copy()
         if truncated.any():
             seen[truncated] = np.stack([infos["final_obs"][i] for i in np.nonzero(truncated)[0]])
@@ -124,7 +127,7 @@ def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
             checkpoint.after_step(venv, rec, last=k + 1 == tanks.max_steps)
     t = np.arange(tanks.max_steps + 1) * tanks.control_interval_s  # the solver lands on each interval's end
     return BatchEpisode(t, np.array(rec.energy_j), np.array(rec.damping), np.array(rec.angle_rad),
-                        np.array(rec.rate_rad_s), rec.diverged, rec.divergence)
+                        np.array(rec.rate_rad_s), rec.diverged, rec.divergence, excluded)
 
 
 def window_power(ep: BatchEpisode, period_s: float) -> tuple[np.ndarray, list[float]]:

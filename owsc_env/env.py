@@ -82,6 +82,9 @@ class OWSCEnv(gym.Env):
     ``ceil(episode_s / control_interval_s)`` steps, or at once if the simulation diverges: then the
     reward is 0.0, the observation is the last finite one, ``info["diverged"]`` is True and
     ``info["divergence"]`` says what failed, where and when. Nothing non-finite reaches the caller.
+    With ``checks.max_excluded_fraction`` > 0 (configs/paper) a particle that leaves its density band or
+    rises above the walls is excluded instead, up to that fraction of the tank's fluid;
+    ``info["excluded_particles"]`` counts them (0 with exclusion off).
 
     The clean window (``env.unwrapped.clean_window_s``) is the time after the warm start until the
     waves reflected by the first flap, reflected again by the paddle (which absorbs nothing), are

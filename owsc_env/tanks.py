@@ -214,9 +214,11 @@ class TankBatch:
         reward = energy.sum(axis=1) / (self.flux_w_m * self.control_interval_s)
         self.steps_done[live] += 1
         truncated = (self.steps_done >= self.max_steps) | self.failed
+        excluded = self.sim.excluded_particles() if self.sim.model.params.excluded_max >= 0 else np.zeros(self.n_tanks, int)
         infos = [{"power_w": energy[t] / self.control_interval_s, "energy_j": energy[t].copy(),
                   "incident_flux_w_m": self.flux_w_m, "time_s": float(times[t]),
                   "episode_time_s": float(times[t] - self.start_time_s[t]), "damping": nu[t].copy(),
-                  "solver_steps": int(steps[t]), "diverged": bool(self.failed[t]), "divergence": self.failure_text[t]}
+                  "solver_steps": int(steps[t]), "excluded_particles": int(excluded[t]),
+                  "diverged": bool(self.failed[t]), "divergence": self.failure_text[t]}
                  for t in range(self.n_tanks)]
         return self.obs.copy(), reward, truncated, infos

@@ -162,6 +162,7 @@ class ChecksConfig:
     max_density_deviation: float = spec(0.1, "-", "fluid density outside rho0*(1 +/- this) stops the run as diverged", gt=0, lt=1)
     min_dt_fraction: float = spec(0.05, "-", "a time step below this fraction of the initial acoustic step stops the run", gt=0, lt=1)
     wall_tolerance_dp: float = spec(1.0, "dp", "fluid this far behind a wall face has passed through it", gt=0)
+    max_excluded_fraction: float = spec(0.0, "-", "fluid particles whose density leaves the band or that rise above the walls are excluded (frozen, out of every sum, as DualSPHysics' RhopOut does) while a tank has excluded at most this fraction of its fluid; one more stops the run as diverged. 0 = none: the first such particle stops the run", ge=0, lt=1)
 
 
 @dataclass

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from solver.core.constants import KIND_FLUID
+from solver.core.constants import KIND_EXCLUDED, KIND_FLUID
 from solver.errors import SimulationDiverged
 from solver.core.simulator import Simulator
 from solver.scene.build import build_scene
@@ -121,3 +121,70 @@ def test_a_checkpoint_of_the_three_column_clock_loads():
     sim.load_state(snap)
     clock = sim.state.clock.numpy()
     assert clock.shape[1] == 4 and clock[0, CLOCK_DT_PREV] == 0 and clock[0, 0] == pytest.approx(0.01)
+
+
+# ---------------------------------------------------------------- exclusion (checks.max_excluded_fraction)
+def test_excluded_particles_are_frozen_counted_and_cost_a_failing_scheme_its_mass():
+    """With exclusion on, a particle out of its density band is frozen (kind KIND_EXCLUDED, at rest, where its
+    step started) instead of stopping the run. The dam break without density diffusion, which stops at
+    the far-wall impact with exclusion off (test above), then runs to 0.6 s having excluded 22 of its 800
+    fluid particles (2.75 %, on this CPU): exclusion hides a failing scheme, which is why its cap
+    (checks.max_excluded_fraction) belongs a small fraction of a tank, and why the count is reported."""
+    sim = Simulator(build_scene(dam_break("sph.dp=0.01", "sph.delta=0", "run.duration_s=0.6",
+                                          "checks.max_excluded_fraction=0.05")), "cpu")
+    sim.advance_to(0.5)
+    before = sim.particles()
+    sim.advance_to(0.6)
+    after = sim.particles()
+    excluded = after["kind"] == KIND_EXCLUDED
+    assert 5 <= sim.excluded_particles()[0] == excluded.sum() <= 40
+    was = before["kind"] == KIND_EXCLUDED
+    assert was.sum() >= 5 and np.array_equal(before["pos"][was], after["pos"][was])  # frozen
+    assert np.all(after["vel"][excluded] == 0) and np.all(after["rho"][excluded] == sim.model.params.rho0)
+    assert np.all(np.isfinite(after["pos"])) and np.all(np.isfinite(after["rho"]))
+
+
+def test_exclusion_cap_stops_the_run_and_says_so():
+    """The splash over walls barely above the column (test_particle_leaving_the_domain_is_detected): with 5 %
+    of the fluid allowed, particles above the walls are excluded until the 41st (of 800) stops the run at
+    0.32 s, naming the cap."""
+    cfg = dam_break("sph.dp=0.01", "tank.length_m=0.4", "tank.height_m=0.42", "run.duration_s=0.6",
+                    "checks.max_excluded_fraction=0.05")
+    with pytest.raises(SimulationDiverged) as info:
+        _run(cfg, 0.6)
+    err = info.value
+    assert "checks.max_excluded_fraction" in err.reason and err.value == 40 and 0.25 < err.time_s < 0.45
+
+
+def test_exclusion_on_changes_nothing_until_a_particle_is_excluded():
+    """A run in which no particle leaves its band is bit for bit the same with exclusion on and off, so the
+    cases run before it stand."""
+    runs = [_run(dam_break(*SHORT_DAM, f"checks.max_excluded_fraction={f}"), 0.2) for f in (0.0, 0.01)]
+    assert runs[1].excluded_particles()[0] == 0
+    for name in ("pos", "vel", "rho"):
+        assert np.array_equal(runs[0].particles()[name], runs[1].particles()[name]), name
+
+
+def test_an_excluded_particle_is_seen_by_no_one():
+    """An excluded particle in the middle of still water changes nothing around it: the other particles end
+    bit for bit as with the same particle parked in the air above the water."""
+    def run(park_above: bool):
+        scene = build_scene(hydrostatic("settling.duration_s=0.0"))
+        lay = scene.layout
+        fluid = np.flatnonzero(lay.kind == KIND_FLUID)
+        middle = fluid[np.argmin(np.abs(lay.pos[fluid, 0] - lay.pos[fluid, 0].mean())
+                                 + np.abs(lay.pos[fluid, 1] - lay.pos[fluid, 1].mean()))]
+        lay.kind[middle] = KIND_EXCLUDED
+        if park_above:
+            lay.pos[middle, 1] = scene.config.tank.height_m - scene.config.sph.dp
+        start = lay.pos[middle].copy()
+        sim = Simulator(scene, "cpu")
+        sim.advance_to(0.05)
+        return middle, start, sim.particles()
+
+    k, start, inside = run(False)
+    _, _, parked = run(True)
+    others = np.arange(len(inside["pos"])) != k
+    assert np.array_equal(inside["pos"][k], start)  # frozen where it was
+    for name in ("pos", "vel", "rho"):
+        assert np.array_equal(inside[name][others], parked[name][others]), name

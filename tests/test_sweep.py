@@ -73,7 +73,7 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
                                   + per_flap("capture_factor_{}") + per_flap("angle_amplitude_{}_rad")
                                   + ["window_start_s", "window_end_s", "incident_energy_flux_w_m", "dp_m",
                                      "particles_per_tank", "tanks_in_batch", "wall_time_per_tank_s", "calibration_factor",
-                                     "incident_height_measured_m", "device",
+                                     "incident_height_measured_m", "device", "excluded_particles",
                                      "diverged", "divergence"])
     types = {f.name: f.type for f in table.schema}
     assert all(types[c] == pa.string() for c in ("case", "layout", "shape", "wave_condition", "device", "divergence"))
@@ -86,6 +86,7 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
         assert r["wave_condition"] == "single_flap" and r["dp_m"] == 0.02 and r["tanks_in_batch"] == 2
         assert r["spacing_wavelengths"] == (0.5 if n == 2 else None)
         assert not r["diverged"] and r["divergence"] is None and r["device"].startswith("cpu")
+        assert r["excluded_particles"] == 0  # exclusion is off in the tiny scene
         assert r["window_start_s"] == pytest.approx(0.1) and r["window_end_s"] == pytest.approx(0.9)  # one period
         powers = [r[f"power_{f}_w"] for f in range(n)]
         assert all(math.isfinite(p) and p >= 0 for p in powers) and r["power_total_w"] == pytest.approx(sum(powers))

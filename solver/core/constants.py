@@ -14,6 +14,7 @@ KIND_FLUID = 0
 KIND_WALL = 1  # fixed DBC boundary
 KIND_MOVING = 2  # DBC boundary with prescribed body motion (paddle)
 KIND_HINGED = 3  # DBC boundary of a hinged body moved by the fluid (flap): the force pass sums its load
+KIND_EXCLUDED = 4  # a fluid particle taken out of the flow (checks.max_excluded_fraction): frozen, seen by no one
 
 # Body motion kinds (Control.motion_kind, int32 per body).
 MOTION_PISTON = 1  # prescribed translation along x

@@ -141,7 +141,14 @@ class Control:
     ramp_s: wp.array  # per body (s)
 
 
-def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
+def excluded_max(cfg: Config, n_fluid_per_tank: int) -> int:
+    """Fluid particles a tank may exclude before it fails (checks.max_excluded_fraction of its fluid, rounded
+    down); -1 where exclusion is off (fraction 0: the first particle out of its band stops the run)."""
+    fraction = cfg.checks.max_excluded_fraction
+    return int(fraction * n_fluid_per_tank) if fraction > 0 else -1
+
+
+def make_params(cfg: Config, ncx: int, ncz: int, n_fluid_per_tank: int = 0) -> SphParams:
     s = cfg.sph
     dp = s.dp
     h = smoothing_length(dp, s.coef_h)
@@ -170,6 +177,7 @@ def make_params(cfg: Config, ncx: int, ncz: int) -> SphParams:
     band = cfg.checks.max_density_deviation
     p.rho_min = s.rho0_kg_m3 * (1.0 - band)
     p.rho_max = s.rho0_kg_m3 * (1.0 + band)
+    p.excluded_max = excluded_max(cfg, n_fluid_per_tank)
     p.dt_min = cfg.checks.min_dt_fraction * s.cfl * h / c0
     p.cell_reach = cfg.run.cells_per_support
     p.inv_cell = p.cell_reach / kernel_support(dp, s.coef_h)
@@ -198,7 +206,7 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
     if n_tanks * ncx * ncz >= 2**31 - 1:
         raise ConfigError("run.tanks", f"{n_tanks} tanks of {ncx} x {ncz} cells do not fit the 32-bit cell keys; "
                                        "use fewer tanks, a larger sph.dp or a smaller run.cells_per_support")
-    params = make_params(cfg, ncx, ncz)
+    params = make_params(cfg, ncx, ncz, int(np.sum(lay.kind == KIND_FLUID)))
 
     world = np.repeat(np.arange(n_tanks, dtype=np.int32), npt)
     pos = np.tile(lay.pos, (n_tanks, 1))

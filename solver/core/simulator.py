@@ -20,7 +20,7 @@ import warp as wp
 from ..config import Config
 from ..errors import SimulationDiverged
 from .kernels import bodies, common, integrate, interactions, neighbours, tanks
-from .constants import (CLOCK_COLUMNS, CLOCK_T, EOS_GAMMA, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
+from .constants import (CLOCK_COLUMNS, CLOCK_T, EOS_GAMMA, KIND_EXCLUDED, FAIL_CODE, FAIL_COUNT, FAIL_PARTICLE, FAIL_TIME, FAIL_VALUE, FAIL_X,
                         FAIL_Z)
 from .model import PARTICLE_FIELDS, Control, Model, ParticleArrays, State, build
 from .step import STEPPERS, Workspace, density_gradient, sort_particles
@@ -31,6 +31,7 @@ FAILURE_REASONS = {
     common.FAIL_DOMAIN: "particle left the domain (above the walls or outside the cell grid)",
     common.FAIL_WALL: "fluid particle passed through a wall (checks.wall_tolerance_dp)",
     common.FAIL_DT: "time step collapsed below checks.min_dt_fraction of the acoustic step (or non-finite forces)",
+    common.FAIL_EXCLUDED: "more fluid particles excluded (density out of its band or above the walls) than checks.max_excluded_fraction allows (the value: the most allowed)",
 }
 
 # Largest PTO damping accepted (N m s/rad per m): far beyond any real PTO (the paper's are 10-100),
@@ -298,6 +299,12 @@ class Simulator:
     def batch_steps(self) -> int:
         """Steps launched for the whole batch so far (what the batch cost)."""
         return int(self.state.batch_steps.numpy()[0])
+
+    def excluded_particles(self) -> np.ndarray:
+        """Each tank's fluid particles excluded so far (checks.max_excluded_fraction), int (tanks,)."""
+        a = self.state.particles
+        tank = self.model.world.numpy()[a.pid.numpy()]
+        return np.bincount(tank[a.kind.numpy() == KIND_EXCLUDED], minlength=self.model.n_tanks).astype(np.int64)
 
     def particles(self) -> dict[str, np.ndarray]:
         """Host copies in original particle order: pos (n,2) m, vel (n,2) m/s, rho, pressure, kind, tank."""

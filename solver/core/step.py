@@ -22,7 +22,10 @@ Phases (function: kernel):
 6. integrate           ``predictor`` / ``corrector`` / ``verlet``: the particle update; the predictor
                        writes the mid-step EOS values; the corrector and Verlet apply shifting
                        (integrate.shifting_displacement) and run the checks (integrate.check_fluid:
-                       non-finite values, density band, walls).
+                       non-finite values, density band, walls, above the walls); with
+                       checks.max_excluded_fraction > 0 a particle out of its band or above the walls is
+                       excluded instead, and ``exclusion_cap``: integrate.count_excluded fails a tank
+                       that has excluded more than its share.
 7. clock               ``advance_clock``: integrate.advance_clock (t += dt, landing on t_end).
 
 The neighbour passes (2 and 3) go through the workspace's ParticleLauncher (solver.core.launch): one
@@ -91,6 +94,7 @@ class Workspace:
     block: wp.array  # int32 [steps taken in the current block]
     running: wp.array  # int32 [1 while a healthy tank is short of its end time and the block has steps left]
     torque_terms: wp.array  # float per particle id: each hinged particle's share of its body's fluid torque
+    excluded: wp.array  # int32 (tanks,): each tank's excluded particles, counted after each step (exclusion on)
     key_bits: int
     launcher: ParticleLauncher  # the neighbour passes' launches (split over run.cpu_threads on the CPU)
 
@@ -114,6 +118,7 @@ class Workspace:
             fail_vals=wp.zeros((model.n_tanks, 4), wp.float64, device=dev),
             block=wp.zeros(1, wp.int32, device=dev), running=wp.zeros(1, wp.int32, device=dev),
             torque_terms=wp.zeros(n, float, device=dev),
+            excluded=wp.zeros(model.n_tanks, wp.int32, device=dev),
             key_bits=max(1, int(np.ceil(np.log2(total_cells + 1)))),
             launcher=ParticleLauncher(dev, n, resolve_cpu_threads(model.config.run.cpu_threads),
                                       block_dim=model.config.run.cuda_block_dim))
@@ -243,6 +248,15 @@ def verlet(model: Model, state: State, ws: Workspace, b: ParticleArrays):
               device=model.device)
 
 
+def exclusion_cap(model: Model, ws: Workspace, a: ParticleArrays, state: State):
+    """With checks.max_excluded_fraction > 0: each tank's excluded particles counted; one past the cap fails the tank."""
+    if model.params.excluded_max < 0:
+        return
+    ws.excluded.zero_()
+    wp.launch(ki.count_excluded, model.n, inputs=[a.kind, a.pid, model.world, model.params, ws.excluded, ws.fail_info,
+                                                   ws.fail_vals, a.pos, state.clock], device=model.device)
+
+
 # ---------------------------------------------------------------- 7. clock
 def advance_clock(model: Model, state: State):
     wp.launch(ki.advance_clock, model.n_tanks, inputs=[state.clock, state.steps], device=model.device)
@@ -274,6 +288,7 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
     forces(model, b, ws, with_shift_terms=True, reduce_dt=False)
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_CORRECT)
     corrector(model, state, ws, b, a)
+    exclusion_cap(model, ws, a, state)
     advance_clock(model, state)
 
 
@@ -285,6 +300,7 @@ def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_EULER)
     verlet(model, state, ws, b)
     a.assign_from(b)
+    exclusion_cap(model, ws, a, state)
     advance_clock(model, state)
 
 

@@ -34,8 +34,8 @@ def scheme_warnings(cfg: Config) -> list[str]:
     out = []
     if cfg.sph.integrator == "verlet" and cfg.sph.alpha_visc == 0 and cfg.sph.coef_h > 1.5:
         out.append(f"sph.integrator = verlet with sph.alpha_visc = 0 and sph.coef_h = {cfg.sph.coef_h:g} diverged "
-                   "within a second on the WC4 flap at H/dp 15 (0.5-0.8 s, DBC and extrapolated walls), measured "
-                   "before Verlet's leapfrog spanned the steps it took, and not rerun since (benchmarks/RESULTS.md)")
+                   "within two seconds on the WC4 flap at H/dp 15 (0.5-0.8 s with DBC and extrapolated walls before "
+                   "Verlet's leapfrog spanned the steps it took, 1.33 s with DBC after; benchmarks/RESULTS.md)")
     if cfg.sph.integrator == "verlet" and cfg.flaps.count:
         out.append("sph.integrator = verlet with flaps: on the tiny flap scene (configs/tiny) the flap's torque is "
                    "noisy and its mean PTO power 4-36 times the symplectic integrator's; at H/dp 15 with alpha 0.003 "
@@ -224,7 +224,8 @@ def run_case(cfg: Config, out_dir: Path, device: str | None = None, progress: bo
         "steps": steps, "sim_time_s": sim.time_s, "wall_time_s": sim.wall_time_s,
         "compile_time_s": sim.compile_time_s, "setup_time_s": setup_s,
         "particle_steps_per_s": (m.n * steps / sim.wall_time_s) if sim.wall_time_s > 0 else None,
-        "device": sim.device_name, "diverged": diverged is not None,
+        "device": sim.device_name, "excluded_particles": sim.excluded_particles().tolist(),
+        "diverged": diverged is not None,
         "divergence": diverged.to_dict() if diverged else None,
         "dp_m": m.dp, "h_m": m.h, "c0_m_s": m.c0, "integrator": cfg.sph.integrator,
         "density_diffusion": cfg.sph.density_diffusion, "resumed": resume,

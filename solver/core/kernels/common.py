@@ -21,6 +21,7 @@ FAIL_DENSITY = wp.constant(2)
 FAIL_DOMAIN = wp.constant(3)
 FAIL_WALL = wp.constant(4)
 FAIL_DT = wp.constant(5)
+FAIL_EXCLUDED = wp.constant(6)
 
 # Slots per tank that spread the atomic max reductions of the time-step criteria (each tank has its own).
 REDUCE_SLOTS = 256
@@ -52,6 +53,7 @@ class SphParams:
     cfl: float
     rho_min: float  # fluid density band for the divergence check (kg/m^3)
     rho_max: float
+    excluded_max: int  # fluid particles a tank may exclude (checks.max_excluded_fraction); -1: exclusion off
     dt_min: float  # a step below this has collapsed (s)
     inv_cell: float  # 1 / cell size (1/m); cell size = 2h / cell_reach
     cell_reach: int  # cells searched on each side of a particle's own (run.cells_per_support)

@@ -9,9 +9,9 @@ kernel leaves a tank with dt = 0 untouched.
 
 import warp as wp
 
-from ..constants import (CLOCK_DT, CLOCK_DT_PREV, CLOCK_T, CLOCK_T_END, FAIL_COUNT, KIND_FLUID, KIND_HINGED, KIND_MOVING,
+from ..constants import (CLOCK_DT, CLOCK_DT_PREV, CLOCK_T, CLOCK_T_END, FAIL_COUNT, KIND_EXCLUDED, KIND_FLUID, KIND_HINGED, KIND_MOVING,
                          MOTION_FLAP, MOTION_PISTON)
-from .common import (FAIL_DENSITY, FAIL_DT, FAIL_NONFINITE, FAIL_WALL, REDUCE_SLOTS, SphParams, damping_factor,
+from .common import (FAIL_DENSITY, FAIL_DT, FAIL_EXCLUDED, FAIL_NONFINITE, FAIL_WALL, REDUCE_SLOTS, SphParams, damping_factor,
                      eos_values, report_failure, settling_factor)
 
 
@@ -189,18 +189,48 @@ def move_boundary(i: int, pid: wp.array(dtype=wp.int32), bodies: BodyPoses, pos:
     vel[i] = body_point_velocity(x, bodies.pivot[b], bodies.disp[b], bodies.lin_vel[b], bodies.omega[b])
 
 
+# What check_fluid found: the particle is healthy, or to be excluded (checks.max_excluded_fraction).
+FLUID_OK = wp.constant(0)
+FLUID_EXCLUDE = wp.constant(1)
+
+
 @wp.func
 def check_fluid(i: int, x: wp.vec2d, v: wp.vec2, r: float, p: SphParams, bounds: wp.vec4d, w: int,
                 fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
-                pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64, ndim=2)):
-    """Non-finite values, density outside its band, fluid behind a wall face (bounds = xmin, xmax, zmin, -)."""
+                pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64, ndim=2)) -> int:
+    """Non-finite values, density outside its band, fluid behind a wall face, fluid above the walls
+    (bounds = xmin, xmax, zmin, the grid's top). Where exclusion is on (p.excluded_max >= 0) a particle
+    out of its density band or above the walls is to be excluded (FLUID_EXCLUDE) instead of failing the
+    tank; the cap on how many is checked after the step (count_excluded). A particle above the walls
+    with exclusion off fails in the next sort (outside the grid)."""
     finite = wp.isfinite(x[0]) and wp.isfinite(x[1]) and wp.isfinite(v[0]) and wp.isfinite(v[1]) and wp.isfinite(r)
     if not finite:
         report_failure(FAIL_NONFINITE, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif r < p.rho_min or r > p.rho_max:
+        if p.excluded_max >= 0:
+            return FLUID_EXCLUDE
         report_failure(FAIL_DENSITY, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif x[0] < bounds[0] or x[0] > bounds[1] or x[1] < bounds[2]:
         report_failure(FAIL_WALL, i, r, x, w, fail_info, fail_vals, pid, clock)
+    elif x[1] >= bounds[3] and p.excluded_max >= 0:
+        return FLUID_EXCLUDE
+    return FLUID_OK
+
+
+@wp.kernel
+def count_excluded(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32),
+                   p: SphParams, counts: wp.array(dtype=wp.int32), fail_info: wp.array(dtype=wp.int32, ndim=2),
+                   fail_vals: wp.array(dtype=wp.float64, ndim=2), pos: wp.array(dtype=wp.vec2d),
+                   clock: wp.array(dtype=wp.float64, ndim=2)):
+    """counts[tank] += the tank's excluded particles (counts zeroed before); the one past the cap
+    (p.excluded_max) fails its tank (FAIL_EXCLUDED, value = the cap)."""
+    i = wp.tid()
+    if kind[i] != KIND_EXCLUDED:
+        return
+    w = world[pid[i]]
+    seen = wp.atomic_add(counts, w, 1)
+    if seen == p.excluded_max:
+        report_failure(FAIL_EXCLUDED, i, float(p.excluded_max), pos[i], w, fail_info, fail_vals, pid, clock)
 
 
 @wp.func
@@ -293,7 +323,12 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
         o_pos[i] = x
         o_vel[i] = v
         o_rho[i] = r
-        check_fluid(i, x, v, r, p, bounds[w], w, fail_info, fail_vals, pid, clock)
+        if check_fluid(i, x, v, r, p, bounds[w], w, fail_info, fail_vals, pid, clock) == FLUID_EXCLUDE:
+            # Frozen where the step started (inside the grid), at rest and at rho0, out of every sum.
+            o_kind[i] = KIND_EXCLUDED
+            o_pos[i] = x0
+            o_vel[i] = wp.vec2(0.0, 0.0)
+            o_rho[i] = p.rho0
     else:
         o_rho[i] = wp.max(r, p.rho0)
         if k == KIND_MOVING or k == KIND_HINGED:
@@ -346,7 +381,13 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
         xn = wp.vec2d(x[0] + wp.float64(dx[0]), x[1] + wp.float64(dx[1]))
         pos[i] = xn
         rho[i] = r_new
-        check_fluid(i, xn, v_new, r_new, p, bounds[w], w, fail_info, fail_vals, pid, clock)
+        if check_fluid(i, xn, v_new, r_new, p, bounds[w], w, fail_info, fail_vals, pid, clock) == FLUID_EXCLUDE:
+            kind[i] = KIND_EXCLUDED  # frozen where the step started, as in symplectic_corrector
+            pos[i] = x
+            vel[i] = wp.vec2(0.0, 0.0)
+            vel_prev[i] = wp.vec2(0.0, 0.0)
+            rho[i] = p.rho0
+            rho_prev[i] = p.rho0
     else:
         rho_prev[i] = r
         rho[i] = wp.max(r_new, p.rho0)

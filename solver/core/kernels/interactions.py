@@ -8,7 +8,7 @@ results (no atomics on particle data). The force pass can also sum the renormali
 
 import warp as wp
 
-from ..constants import EOS_GAMMA_F, KIND_FLUID, KIND_HINGED, KIND_WALL
+from ..constants import EOS_GAMMA_F, KIND_EXCLUDED, KIND_FLUID, KIND_HINGED, KIND_WALL
 from .common import (DDT_FOURTAKAS, DDT_NONE, DDT_RENORMALIZED, EOS_PRESS, EOS_RHO, EOS_SOUND, EOS_VOLUME,
                      REDUCE_SLOTS, SphParams, eos_density, eos_values, rel_pos, wendland_grad_factor, wendland_w)
 from .neighbours import cell_of_key, neighbour_row
@@ -241,8 +241,8 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
 
         c = cell_of_key(keys[i], p)
         reach = p.cell_reach
-        if ki == KIND_WALL and p.walls_extrapolated != 0:
-            reach = -1  # no rows: the wall's density is not summed here
+        if (ki == KIND_WALL and p.walls_extrapolated != 0) or ki == KIND_EXCLUDED:
+            reach = -1  # no rows: the wall's density is not summed here; an excluded particle sums nothing
         for dz in range(-reach, reach + 1):
             rr = neighbour_row(c, dz, p, cell_start, cell_end)
             for j in range(rr[0], rr[1]):
@@ -250,7 +250,7 @@ def make_force_pass(with_shift_terms: bool, reduce_dt: bool, with_gradient: bool
                     continue
                 kj = kind[j]
                 j_fluid = kj == KIND_FLUID
-                if not is_fluid and not j_fluid:
+                if (not is_fluid and not j_fluid) or kj == KIND_EXCLUDED:
                     continue
                 rij = rel_pos(xi, pos[j])
                 r2 = wp.dot(rij, rij)

@@ -24,7 +24,7 @@ class BatchEpisode:
     rate_rad_s: np.ndarray
     diverged: np.ndarray  # (tanks,) bool
     divergence: list[str]
-    excluded_particles: np.ndarray | None = None  # (tanks,) at the episode's end (checks.max_excluded_fraction)
+    excluded_particles: np.ndarray | None = None  # (tanks,) at the episode's end or the tank's divergence; -1 unknown
 
 
 def reset_to_phases(venv, phases) -> np.ndarray:
@@ -107,10 +107,11 @@ def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
         damping = tanks.damping_map.to_damping(obs[:, [names.index(f"damping_action_{f}") for f in range(lay.n_flaps)]])
         rec = Records([np.zeros((n, lay.n_flaps))], [damping], [obs[:, ia] * lay.angle_scale_rad],
                       [obs[:, ir] * lay.rate_scale_rad_s], np.zeros(n, bool), [""] * n)
-    excluded = None
+    excluded = np.full(n, -1)  # -1: not seen (a tank that diverged before a resumed checkpoint)
     for k in range(rec.steps, tanks.max_steps):
         obs, _, _, truncated, infos = venv.step(policy(obs))
-        excluded = per_tank(infos, "excluded_particles", n)
+        # A tank's count at its episode's end, or at its divergence (it goes on from a reset after that).
+        excluded = np.where(rec.diverged, excluded, per_tank(infos, "excluded_particles", n))
         seen = obs.copy()
         if truncated.any():
             seen[truncated] = np.stack([infos["final_obs"][i] for i in np.nonzero(truncated)[0]])

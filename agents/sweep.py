@@ -43,8 +43,8 @@ energy flux of the target wave by linear theory, eq. 17 of the paper, 1 m of fla
 the env's reward and of owsc run's capture_factor), ``angle_amplitude_<f>_rad`` (first harmonic over
 the window), ``window_start_s``, ``window_end_s``, ``dp_m``, ``particles_per_tank``, ``tanks_in_batch``,
 ``wall_time_per_tank_s`` (the batch's wall time, env and warm-up included, over its tanks), ``device``,
-``excluded_particles`` (fluid particles the tank had excluded at the episode's end, with
-checks.max_excluded_fraction > 0; 0 without; null in tables written before the column), ``diverged`` and ``divergence`` (what failed; null when healthy; dp, particles and device are null where
+``excluded_particles`` (fluid particles the tank had excluded at the episode's end, or when it diverged,
+with checks.max_excluded_fraction > 0; 0 without; null in tables written before the column), ``diverged`` and ``divergence`` (what failed; null when healthy; dp, particles and device are null where
 the shared warm-up diverged, before the env was made). Per-flap columns go up to the grid's
 largest flap count; they are null where a case has fewer flaps, and every power, capture factor and
 amplitude of a diverged case is null (never NaN). ``sweep.json``: the grid, a hash of its expanded
@@ -275,7 +275,7 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
             elif not np.isfinite(power).all():  # the env lets nothing non-finite through; never a NaN in the table
                 cause = "non-finite power"
             healthy = cause is None
-            if ep.excluded_particles is not None:
+            if ep.excluded_particles is not None and ep.excluded_particles[i] >= 0:
                 row["excluded_particles"] = int(ep.excluded_particles[i])
             row.update({"diverged": not healthy, "divergence": cause,
                         "window_start_s": s["power_window_s"][0], "window_end_s": s["power_window_s"][1],

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.core.constants import KIND_FLUID, KIND_HINGED, KIND_MOVING, KIND_WALL
+from solver.core.constants import KIND_EXCLUDED, KIND_FLUID, KIND_HINGED, KIND_MOVING, KIND_WALL
 
 _RAMP = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], float)  # viridis stops
-_KIND_RGB = {KIND_WALL: (150, 150, 150), KIND_MOVING: (70, 70, 70), KIND_HINGED: (220, 40, 40)}
+_KIND_RGB = {KIND_WALL: (150, 150, 150), KIND_MOVING: (70, 70, 70), KIND_HINGED: (220, 40, 40),
+             KIND_EXCLUDED: (200, 0, 200)}  # excluded fluid (checks.max_excluded_fraction): magenta, where it froze
 _BACKGROUND = (255, 255, 255)
 _GAUGE_RGB = (230, 180, 0)
 

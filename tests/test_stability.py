@@ -58,12 +58,15 @@ def test_density_diffusion_off_lets_pressure_noise_grow():
     assert off > 0.02 > on and off > 2.5 * on, (off, on)  # 2 %: the hydrostatic tolerance
 
 
-def test_dam_break_without_density_diffusion_fails_at_the_wall_impact():
+@pytest.mark.parametrize("excluded_fraction", [0.0, 0.001])  # 0.001 of 800 fluid particles allows none: off
+def test_dam_break_without_density_diffusion_fails_at_the_wall_impact(excluded_fraction):
     """A failure the knob map found (benchmarks/RESULTS.md, the dam break over the knobs): with delta = 0
     the surge's impact on the far wall (x = 1 m) drives the density out of its band at about 0.27 s
-    (dp 0.005 m) / 0.38 s (dp 0.01 m). The run stops there and names the cause and the place."""
+    (dp 0.005 m) / 0.38 s (dp 0.01 m). The run stops there and names the cause and the place; so it does
+    where checks.max_excluded_fraction is too small to allow one particle."""
     with pytest.raises(SimulationDiverged) as info:
-        _run(dam_break("sph.dp=0.01", "sph.delta=0", "run.duration_s=0.6"), 0.6)
+        _run(dam_break("sph.dp=0.01", "sph.delta=0", "run.duration_s=0.6",
+                       f"checks.max_excluded_fraction={excluded_fraction}"), 0.6)
     err = info.value
     assert "density" in err.reason and 0.2 < err.time_s < 0.5
     assert err.position_m[0] > 0.8  # at the far wall, where the surge hits

@@ -143,9 +143,10 @@ class Control:
 
 def excluded_max(cfg: Config, n_fluid_per_tank: int) -> int:
     """Fluid particles a tank may exclude before it fails (checks.max_excluded_fraction of its fluid, rounded
-    down); -1 where exclusion is off (fraction 0: the first particle out of its band stops the run)."""
-    fraction = cfg.checks.max_excluded_fraction
-    return int(fraction * n_fluid_per_tank) if fraction > 0 else -1
+    down); -1 where exclusion is off (fraction 0, or too small to allow one particle: the first particle out of
+    its band stops the run as without it)."""
+    allowed = int(cfg.checks.max_excluded_fraction * n_fluid_per_tank)
+    return allowed if allowed > 0 else -1
 
 
 def make_params(cfg: Config, ncx: int, ncz: int, n_fluid_per_tank: int = 0) -> SphParams:
@@ -217,7 +218,8 @@ def build(cfg: Config, lay: TankLayout, device=None) -> tuple[Model, State, Cont
     rho = np.tile(lay.rho, n_tanks)
 
     fb = lay.fluid_bounds
-    bounds = np.array([[fb[0], fb[1], fb[2], lay.grid_hi[1]]] * n_tanks, np.float64)
+    grid_top = lay.grid_lo[1] + ncz * cell  # where compute_cell_keys' grid ends (at or above the walls' top)
+    bounds = np.array([[fb[0], fb[1], fb[2], grid_top]] * n_tanks, np.float64)
     origin = np.array([lay.grid_lo] * n_tanks, np.float64)
 
     def per_body(attr, dtype, width=None):

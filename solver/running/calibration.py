@@ -76,7 +76,7 @@ class Calibration:
 def empty_tank_config(cfg: Config) -> Config:
     """The case's resolved tank without flaps: the tank length and dp fixed at the case's, the structure
     gauge where the first flap stands (waves.structure_distance_wavelengths). Everything that does not
-    change the empty tank's wave (the flaps, the PTO, the health checks, the run's output and batch knobs) is set to its
+    change the empty tank's wave (the flaps, the PTO, particle exclusion, the run's output and batch knobs) is set to its
     default (the speed knobs too: calibrate() runs with the case's), so every case of one wave, dp and
     tank shares the calibration. ConfigError where the record cannot hold a measurement (run.duration_s
     too short) or the flaps are placed by x."""
@@ -90,7 +90,8 @@ def empty_tank_config(cfg: Config) -> Config:
     unscaled = dataclasses.replace(cfg, waves=dataclasses.replace(cfg.waves, generation_height_scale=1.0))
     resolved, scene = resolve_wave_scene(unscaled)
     empty = dataclasses.replace(
-        resolved, flaps=FlapsConfig(), pto=PtoConfig(), checks=ChecksConfig(),
+        resolved, flaps=FlapsConfig(), pto=PtoConfig(),
+        checks=dataclasses.replace(resolved.checks, max_excluded_fraction=ChecksConfig().max_excluded_fraction),
         waves=dataclasses.replace(resolved.waves, sizing="fixed", height_over_dp=None, gauges_x_m=None),
         sph=dataclasses.replace(resolved.sph, dp=scene.dp_m),
         tank=dataclasses.replace(resolved.tank, length_m=scene.tank_length_m),

@@ -1,7 +1,8 @@
 """Particle snapshots as legacy VTK unstructured grids of vertex cells (binary), for ParaView and VisIt.
 
 Each file holds the particles as vertices with point data: velocity (vector, m/s), density
-(kg/m^3), pressure (Pa), kind (0 fluid, 1 wall, 2 moving wall) and tank index.
+(kg/m^3), pressure (Pa), kind (solver.core.constants: 0 fluid, 1 wall, 2 moving wall, 3 hinged flap, 4 excluded
+fluid) and tank index.
 """
 
 from __future__ import annotations

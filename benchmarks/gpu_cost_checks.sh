@@ -8,13 +8,18 @@
 #   3. The WC4 rectangular single-flap layout through owsc sweep, calibrated (its six dampings in one
 #      batch): nu = 80 stopped there when the walls stood 3 H above the still water; they stand 4 H now.
 #      Then the same at CFL 0.4 (its own calibration): does CFL 0.4 hold over the dampings?
-# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|all]   (default all: 1-3, about
+#   4. (sound, not in all) Half the speed of sound (--set sph.coef_sound=5: 57 % of the time, +0.65 % on the
+#      WC4 flap at nu = 20, session 34) over the dampings: WC4's rectangular layout, then WC2's, where held
+#      flaps are overtopped and c0 = 10 sqrt(g d) left the density band at nu = 40-100 (a quarter of the
+#      density fluctuation margin with half the sound speed). Compare with results/grid_hdp15 and
+#      results/gpu_cost_checks_h100 (c0 = 10 sqrt(g d)); about 6 minutes.
+# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|all]   (default all: 1-3, about
 # 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
-# Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), log.txt; no VTK,
-# no npz files (particles, checkpoints, warm starts).
+# Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), sweep_sound5.tgz
+# (sound), log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
 set -uo pipefail
 part=${1:-all}
-case $part in maps|sweep|all) ;; *) echo "usage: $0 [maps|sweep|all]" >&2; exit 2;; esac
+case $part in maps|sweep|sound|all) ;; *) echo "usage: $0 [maps|sweep|sound|all]" >&2; exit 2;; esac
 export PYTHONUNBUFFERED=1
 work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
@@ -25,7 +30,7 @@ keep() { local rc=${PIPESTATUS[0]}; if [ "$rc" -ne 0 ] && [ "$status" -eq 0 ]; t
 quiet() { grep -v "^Module\|^Warp\|CUDA Toolkit\|Devices:\|\"cpu\"\|\"cuda:0\"\|Kernel cache\|/root/.cache"; }
 
 pack() { local name=$1; shift; tar czf "$OUT/$name" --exclude=vtk --exclude='*.npz' -C "$work" "$@"; }
-if [ "$part" != sweep ]; then
+if [ "$part" = maps ] || [ "$part" = all ]; then
   python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km" --set paddle.hinge_seal=true \
     --only baseline verlet hdp-12.5 sound-5 2>&1 | quiet; keep
   python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km_cfl0.4" --set paddle.hinge_seal=true \
@@ -33,11 +38,18 @@ if [ "$part" != sweep ]; then
   pack knob_map.tgz km
   pack knob_map_cfl0.4.tgz km_cfl0.4
 fi
-if [ "$part" != maps ]; then
+if [ "$part" = sweep ] || [ "$part" = all ]; then
   layout='single_wc-4_shape-rectangular_*'  # each run: OUTDIR/sweep (table) and OUTDIR/cache (calibration)
   bash benchmarks/gpu_sweep_layout.sh "$work/sweep" "$layout" --calibrate 2>&1 | quiet; keep
   bash benchmarks/gpu_sweep_layout.sh "$work/sweep_cfl0.4" "$layout" --calibrate --set sph.cfl=0.4 2>&1 | quiet; keep
   pack sweep_wc4.tgz sweep sweep_cfl0.4
+fi
+if [ "$part" = sound ]; then
+  for wc in 4 2; do
+    bash benchmarks/gpu_sweep_layout.sh "$work/sound5_wc$wc" "single_wc-${wc}_shape-rectangular_*" --calibrate \
+      --set sph.coef_sound=5 2>&1 | quiet; keep
+  done
+  pack sweep_sound5.tgz sound5_wc4 sound5_wc2
 fi
 ls -la "$OUT"
 echo "exit $status (the first failing step's; the sweep exits 1 where a case diverged)"

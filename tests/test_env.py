@@ -186,6 +186,29 @@ def test_divergence_truncates_with_finite_observation(cache):
     assert not truncated and not info["diverged"]
 
 
+@pytest.mark.parametrize("spoiled", [3, 40])  # the cap: 1 % of the tiny tank's fluid, 15 particles
+def test_excluded_particles_are_counted_and_the_cap_truncates(cache, spoiled):
+    """With checks.max_excluded_fraction, fluid particles pushed out of their density band (as a slam would
+    leave them) are excluded and counted in info; more than the cap ends the episode as a divergence that names
+    the cap, with finite observations either way. Excluded particles are drawn magenta."""
+    env = make(cache, overrides=ENV_FAST["overrides"] + ["checks.max_excluded_fraction=0.01"],
+               render_mode="rgb_array").unwrapped
+    env.reset(seed=0)
+    cap = env.sim.model.params.excluded_max
+    assert cap == 15
+    snap = env.sim.save_tank(0).to_numpy()
+    fluid = np.nonzero(snap["particles.kind"] == 0)[0]
+    snap["particles.rho"][fluid[100:100 + spoiled]] = 1.3 * env.sim.model.params.rho0
+    env.sim.restore_tank(0, env.sim.tank_snapshot_from_numpy(snap))
+    obs, reward, terminated, truncated, info = env.step(np.array([0.0]))
+    assert info["excluded_particles"] == spoiled and np.all(np.isfinite(obs))
+    if spoiled <= cap:
+        assert not info["diverged"] and np.isfinite(reward)
+        assert (200, 0, 200) in {tuple(c) for c in env.render().reshape(-1, 3)}
+    else:
+        assert truncated and info["diverged"] and "checks.max_excluded_fraction" in info["divergence"] and reward == 0.0
+
+
 def test_render_marks_flap_and_gauges(cache):
     env = make(cache, render_mode="rgb_array")
     env.reset(seed=0)

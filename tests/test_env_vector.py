@@ -163,3 +163,27 @@ def test_batch_state_round_trip_and_refuses_another_batch(cache):
     one.reset()
     with pytest.raises(ValueError, match=r"tanks\.start_time_s has shape \(1,\), this batch expects \(2,\)"):
         env.tanks.load_state_dict(one.tanks.state_dict())
+
+
+def test_the_rollout_keeps_a_tanks_excluded_count_at_its_divergence(cache):
+    """agents.rollout.run_batch: tank 0, pushed past the exclusion cap (15 of the tiny tank's fluid at 1 %) in its
+    second interval, diverges with its 40 particles counted; the env resets it, and its record keeps that
+    count, not the fresh start's 0. Tank 1 excludes nothing."""
+    from agents.rollout import run_batch
+
+    envs = make(cache, 2, episode_s=0.1, overrides=ENV_FAST["overrides"] + ["checks.max_excluded_fraction=0.01"])
+    calls = []
+
+    def policy(obs):
+        calls.append(1)
+        if len(calls) == 2:  # before the second step: a slam's worth of densities out of the band in tank 0
+            snap = envs.sim.save_tank(0).to_numpy()
+            fluid = np.nonzero(snap["particles.kind"] == 0)[0]
+            snap["particles.rho"][fluid[100:140]] = 1.3 * envs.sim.model.params.rho0
+            envs.sim.restore_tank(0, envs.sim.tank_snapshot_from_numpy(snap))
+        return np.zeros((2, 1), np.float32)
+
+    ep = run_batch(envs, policy, [0, 1])
+    assert len(calls) == 4 and list(ep.diverged) == [True, False]
+    assert list(ep.excluded_particles) == [40, 0] and "checks.max_excluded_fraction" in ep.divergence[0]
+    assert envs.sim.excluded_particles()[0] == 0  # the tank itself was reset

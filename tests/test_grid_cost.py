@@ -62,8 +62,8 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     names = [r["batch"] for r in grid_cost.project(str(grid), calibration_runs=0, reference=TINY_SINGLE)]
     assert names == ["single_shape-rectangular", "single_shape-diamond", "dual_shape-rectangular", "dual_shape-diamond"]
     table = tmp_path / "results.csv"  # the diamond single flap's two cases, 10 and 12 s a tank
-    table.write_text('"case","wall_time_per_tank_s"\n"single_damping-0.5_shape-diamond",10.0\n'
-                     '"single_damping-2_shape-diamond",12.0\n')
+    table.write_text('"case","wall_time_per_tank_s","diverged"\n"single_damping-0.5_shape-diamond",10.0,false\n'
+                     '"single_damping-2_shape-diamond",12.0,true\n')
     kw = dict(reference=TINY_SINGLE, reference_particles=1000, reference_steps=500, reference_tank_s=2.0,
               reference_calibration_run_s=3.0)
     plain = {r["batch"]: r for r in grid_cost.project(str(grid), **kw)}
@@ -76,7 +76,9 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     dual = rows["dual_shape-rectangular"]  # the dual layout: nothing done, its calibration still to make
     assert dual["left_gpu_s"] == pytest.approx(2 * dual["tank_gpu_s"] + plain["dual_shape-rectangular"]["calibration_gpu_s"])
     assert grid_cost.main([str(grid), "--table", str(table)]) == 0
-    assert "2 of 8 cases done in 0.01 GPU-hours measured" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "2 of 8 cases done in 0.01 GPU-hours measured" in out
+    assert "1 of the 2 done diverged (owsc sweep --retry-diverged runs them again): single_damping-2_shape-diamond" in out
 
 
 @pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--cfl", "nan"], "--cfl"),

@@ -140,6 +140,18 @@ def table_times(path) -> dict[str, float]:
             if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
 
+def table_diverged(path) -> list[str]:
+    """The cases whose rows in an ``owsc sweep`` table diverged (none where the table has no ``diverged`` column)."""
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    path = Path(path)
+    table = pacsv.read_csv(path) if path.suffix == ".csv" else pq.read_table(path)
+    if "diverged" not in table.column_names:
+        return []
+    return [r["case"] for r in table.select(["case", "diverged"]).to_pylist() if r["diverged"]]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("grid", help="grid YAML file (e.g. configs/paper/grid.yaml)")
@@ -193,6 +205,10 @@ def main(argv=None) -> int:
               f"left: {n - n_done} cases, {left:.2f} GPU-hours projected"
               + (f", {left * ratio:.2f} at the measured ratio" if math.isfinite(ratio) else "")
               + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
+        diverged = table_diverged(a.table)
+        if diverged:
+            print(f"{len(diverged)} of the {n_done} done diverged (owsc sweep --retry-diverged runs them again): "
+                  + ", ".join(diverged[:6]) + (", ..." if len(diverged) > 6 else ""))
     if a.out:
         output.write_csv(Path(a.out), rows)
     return 0

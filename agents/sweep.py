@@ -531,6 +531,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(chosen)} cases ({ran} run now, {len(chosen) - ran - waiting} from the table"
           + (f", {waiting} left by the time budget" if waiting else "") + f"), {len(diverged)} diverged"
           + (f" ({', '.join(diverged[:5])}{', ...' if len(diverged) > 5 else ''})" if diverged else "") + f"; wrote {out}")
+    excluded = {n: rows[n]["excluded_particles"] for n in chosen if n in rows and rows[n].get("excluded_particles")}
+    if excluded:
+        most = max(excluded, key=excluded.get)
+        print(f"{len(excluded)} cases excluded fluid particles (checks.max_excluded_fraction), at most {excluded[most]} "
+              f"({most}); the table's excluded_particles column has each")
     if waiting:
         print(f"owsc sweep: the next batch would end past --time-budget-s {args.time_budget_s:g} s "
               f"({budget.elapsed_s():.0f} s so far): {waiting} cases in {len(left)} batch{'es' * (len(left) != 1)} left; "

@@ -96,6 +96,12 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
                    if n == 1)
     assert got[2]["particles_per_tank"] > got[0]["particles_per_tank"]  # the second flap
 
+    # A row with excluded particles (as configs/paper's cases may have): the summary names the most.
+    sweep.write_table(out, [{**r, "excluded_particles": 7 if r["case"] == CASES[1] else 0} for r in got], table.schema)
+    assert sweep.main(argv(out, cache)) == 0
+    assert (f"1 cases excluded fluid particles (checks.max_excluded_fraction), at most 7 ({CASES[1]})"
+            in capsys.readouterr().out)
+
 
 def test_stopped_inside_a_batch_resumes_it_to_the_same_rows(tmp_path, cache, single_layout, capsys):
     """SIGTERM while the one-flap batch runs (checkpointed every control interval): the sweep stops at a

@@ -21,11 +21,11 @@ waves:
   sizing: sized        # 'experiment' keeps the 16.7 m flume of Wei et al. (2016)
   height_over_dp: 15   # provisional default resolution (H/dp); see benchmarks/RESULTS.md
 checks:
-  # A held flap (high PTO damping) overtopped by the waves it reflects throws spray and slams: in the grid's
-  # first H100 calls (benchmarks/RESULTS.md, "The paper grid in pieces") such particles left the density band
-  # late in 12 of the 42 WC1/WC2 cases run (nu 40-100; one rose above the walls). They are excluded (frozen,
-  # out of every sum: DualSPHysics' RhopOut) up to 0.1 % of a tank's fluid (about 60 particles at H/dp 15);
-  # one more stops the case as diverged.
+  # A held flap (high PTO damping) overtopped by the waves it reflects throws spray and slams. In the grid's
+  # first H100 calls (benchmarks/RESULTS.md, "The grid's cost checks and the paper grid in pieces") such
+  # particles left the density band late in 12 of the 42 WC1/WC2 cases run (nu 40-100; one rose above the
+  # walls). They are excluded (frozen, out of every sum: DualSPHysics' RhopOut) up to 0.1 % of a tank's fluid
+  # (55-83 particles a single-flap tank at H/dp 15); one more stops the case as diverged.
   max_excluded_fraction: 0.001
 run:
   duration_s: 22.80

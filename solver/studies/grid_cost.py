@@ -128,25 +128,25 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     return rows
 
 
-def table_times(path) -> dict[str, float]:
-    """Case name -> ``wall_time_per_tank_s`` of an ``owsc sweep`` table (Parquet or CSV), healthy rows or not."""
+def _read_sweep_table(path):
+    """An ``owsc sweep`` table, results.parquet or results.csv, as a pyarrow Table."""
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq
 
     path = Path(path)
-    table = pacsv.read_csv(path) if path.suffix == ".csv" else pq.read_table(path)
-    rows = table.select(["case", "wall_time_per_tank_s"]).to_pylist()
+    return pacsv.read_csv(path) if path.suffix == ".csv" else pq.read_table(path)
+
+
+def table_times(path) -> dict[str, float]:
+    """Case name -> ``wall_time_per_tank_s`` of an ``owsc sweep`` table (Parquet or CSV), healthy rows or not."""
+    rows = _read_sweep_table(path).select(["case", "wall_time_per_tank_s"]).to_pylist()
     return {r["case"]: r["wall_time_per_tank_s"] for r in rows
             if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
 
 def table_diverged(path) -> list[str]:
     """The cases whose rows in an ``owsc sweep`` table diverged (none where the table has no ``diverged`` column)."""
-    import pyarrow.csv as pacsv
-    import pyarrow.parquet as pq
-
-    path = Path(path)
-    table = pacsv.read_csv(path) if path.suffix == ".csv" else pq.read_table(path)
+    table = _read_sweep_table(path)
     if "diverged" not in table.column_names:
         return []
     return [r["case"] for r in table.select(["case", "diverged"]).to_pylist() if r["diverged"]]

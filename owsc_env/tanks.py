@@ -214,7 +214,7 @@ class TankBatch:
         reward = energy.sum(axis=1) / (self.flux_w_m * self.control_interval_s)
         self.steps_done[live] += 1
         truncated = (self.steps_done >= self.max_steps) | self.failed
-        excluded = self.sim.excluded_particles() if self.sim.model.params.excluded_max >= 0 else np.zeros(self.n_tanks, int)
+        excluded = self.sim.excluded_particles()
         infos = [{"power_w": energy[t] / self.control_interval_s, "energy_j": energy[t].copy(),
                   "incident_flux_w_m": self.flux_w_m, "time_s": float(times[t]),
                   "episode_time_s": float(times[t] - self.start_time_s[t]), "damping": nu[t].copy(),

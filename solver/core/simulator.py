@@ -121,6 +121,7 @@ class Simulator:
         self.compile_time_s = self._load_kernels()
         self.wall_time_s = 0.0  # time spent inside advance_to
         self._sort_in_place()
+        self._recount_excluded()
 
     def _sort_in_place(self, with_gradient: bool = False):
         """Sorts State by cell (through the workspace buffer) so cell lists match the State arrays.
@@ -302,9 +303,14 @@ class Simulator:
 
     def excluded_particles(self) -> np.ndarray:
         """Each tank's fluid particles excluded so far (checks.max_excluded_fraction), int (tanks,)."""
+        return self.ws.excluded.numpy().astype(np.int64)
+
+    def _recount_excluded(self) -> None:
+        """Workspace.excluded from the particles' kinds, after a state was loaded or a tank restored."""
         a = self.state.particles
         tank = self.model.world.numpy()[a.pid.numpy()]
-        return np.bincount(tank[a.kind.numpy() == KIND_EXCLUDED], minlength=self.model.n_tanks).astype(np.int64)
+        counts = np.bincount(tank[a.kind.numpy() == KIND_EXCLUDED], minlength=self.model.n_tanks)
+        self.ws.excluded.assign(counts.astype(np.int32))
 
     def particles(self) -> dict[str, np.ndarray]:
         """Host copies in original particle order: pos (n,2) m, vel (n,2) m/s, rho, pressure, kind, tank."""
@@ -423,6 +429,7 @@ class Simulator:
         self.ws.fail_vals.zero_()
         # A checkpoint written before the gradient was state has none: it is computed for the loaded state.
         self._sort_in_place(with_gradient="workspace.grad_rho" in snap)
+        self._recount_excluded()
 
     def _tank_blocks(self):
         """(name, batch array, rows per tank) of everything that makes up one tank."""
@@ -487,6 +494,7 @@ class Simulator:
         wp.launch(tanks.shift_cell_ranges, m.params.ncells,
                   inputs=[self.ws.cell_start, self.ws.cell_end, w * m.params.ncells, w * npt], device=dev)
         wp.launch(tanks.clear_failure, 4, inputs=[self.ws.fail_info, self.ws.fail_vals, w], device=dev)
+        self._recount_excluded()
 
     def tank_snapshot_from_numpy(self, arrays: dict[str, np.ndarray]) -> TankSnapshot:
         """A :class:`TankSnapshot` on this simulator's device from :meth:`TankSnapshot.to_numpy` output."""

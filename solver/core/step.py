@@ -24,8 +24,8 @@ Phases (function: kernel):
                        (integrate.shifting_displacement) and run the checks (integrate.check_fluid:
                        non-finite values, density band, walls, above the walls); with
                        checks.max_excluded_fraction > 0 a particle out of its band or above the walls is
-                       excluded instead, and ``exclusion_cap``: integrate.count_excluded fails a tank
-                       that has excluded more than its share.
+                       excluded instead and counted (Workspace.excluded); the one past the tank's share
+                       fails it.
 7. clock               ``advance_clock``: integrate.advance_clock (t += dt, landing on t_end).
 
 The neighbour passes (2 and 3) go through the workspace's ParticleLauncher (solver.core.launch): one
@@ -94,7 +94,8 @@ class Workspace:
     block: wp.array  # int32 [steps taken in the current block]
     running: wp.array  # int32 [1 while a healthy tank is short of its end time and the block has steps left]
     torque_terms: wp.array  # float per particle id: each hinged particle's share of its body's fluid torque
-    excluded: wp.array  # int32 (tanks,): each tank's excluded particles, counted after each step (exclusion on)
+    excluded: wp.array  # int32 (tanks,): each tank's excluded particles, counted as they are excluded and recounted
+    #                     from the kinds where a state is loaded (Simulator._recount_excluded)
     key_bits: int
     launcher: ParticleLauncher  # the neighbour passes' launches (split over run.cpu_threads on the CPU)
 
@@ -236,7 +237,7 @@ def corrector(model: Model, state: State, ws: Workspace, b: ParticleArrays, a: P
                                                          model.damping, _body_poses(model, state), ws.drho_dt, ws.accel,
                                                          ws.grad_c, ws.div_r, b.pos, b.vel, b.rho, b.pos0, b.vel0, b.rho0,
                                                          b.mass, a.pos, a.vel, a.rho, a.pid, a.kind, a.mass,
-                                                         ws.fail_info, ws.fail_vals], device=model.device)
+                                                         ws.excluded, ws.fail_info, ws.fail_vals], device=model.device)
 
 
 def verlet(model: Model, state: State, ws: Workspace, b: ParticleArrays):
@@ -244,17 +245,8 @@ def verlet(model: Model, state: State, ws: Workspace, b: ParticleArrays):
     wp.launch(ki.verlet_update, model.n, inputs=[model.params, state.clock, state.steps, b.kind, b.pid, model.world,
                                                   model.bounds, model.damping, _body_poses(model, state), ws.drho_dt,
                                                   ws.accel, ws.grad_c, ws.div_r, b.pos, b.vel, b.rho, b.vel0, b.rho0,
-                                                  ws.fail_info, ws.fail_vals],
+                                                  ws.excluded, ws.fail_info, ws.fail_vals],
               device=model.device)
-
-
-def exclusion_cap(model: Model, ws: Workspace, a: ParticleArrays, state: State):
-    """With checks.max_excluded_fraction > 0: each tank's excluded particles counted; one past the cap fails the tank."""
-    if model.params.excluded_max < 0:
-        return
-    ws.excluded.zero_()
-    wp.launch(ki.count_excluded, model.n, inputs=[a.kind, a.pid, model.world, model.params, ws.excluded, ws.fail_info,
-                                                   ws.fail_vals, a.pos, state.clock], device=model.device)
 
 
 # ---------------------------------------------------------------- 7. clock
@@ -288,7 +280,6 @@ def step_symplectic(model: Model, state: State, control: Control, ws: Workspace)
     forces(model, b, ws, with_shift_terms=True, reduce_dt=False)
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_CORRECT)
     corrector(model, state, ws, b, a)
-    exclusion_cap(model, ws, a, state)
     advance_clock(model, state)
 
 
@@ -300,7 +291,6 @@ def step_verlet(model: Model, state: State, control: Control, ws: Workspace):
     bodies(model, state, control, ws, b, 1.0, kb.STAGE_EULER)
     verlet(model, state, ws, b)
     a.assign_from(b)
-    exclusion_cap(model, ws, a, state)
     advance_clock(model, state)
 
 

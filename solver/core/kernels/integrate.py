@@ -196,41 +196,31 @@ FLUID_EXCLUDE = wp.constant(1)
 
 @wp.func
 def check_fluid(i: int, x: wp.vec2d, v: wp.vec2, r: float, p: SphParams, bounds: wp.vec4d, w: int,
-                fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2),
-                pid: wp.array(dtype=wp.int32), clock: wp.array(dtype=wp.float64, ndim=2)) -> int:
+                excluded: wp.array(dtype=wp.int32), fail_info: wp.array(dtype=wp.int32, ndim=2),
+                fail_vals: wp.array(dtype=wp.float64, ndim=2), pid: wp.array(dtype=wp.int32),
+                clock: wp.array(dtype=wp.float64, ndim=2)) -> int:
     """Non-finite values, density outside its band, fluid behind a wall face, fluid above the walls
     (bounds = xmin, xmax, zmin, the grid's top). Where exclusion is on (p.excluded_max >= 0) a particle
     out of its density band or above the walls is to be excluded (FLUID_EXCLUDE) instead of failing the
-    tank; the cap on how many is checked after the step (count_excluded). A particle above the walls
-    with exclusion off fails in the next sort (outside the grid)."""
+    tank, and counted in ``excluded[tank]``; the one past the cap also fails the tank (FAIL_EXCLUDED, value
+    = the cap). A particle above the walls with exclusion off fails in the next sort (outside the grid)."""
     finite = wp.isfinite(x[0]) and wp.isfinite(x[1]) and wp.isfinite(v[0]) and wp.isfinite(v[1]) and wp.isfinite(r)
+    outcome = FLUID_OK
     if not finite:
         report_failure(FAIL_NONFINITE, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif r < p.rho_min or r > p.rho_max:
         if p.excluded_max >= 0:
-            return FLUID_EXCLUDE
-        report_failure(FAIL_DENSITY, i, r, x, w, fail_info, fail_vals, pid, clock)
+            outcome = FLUID_EXCLUDE
+        else:
+            report_failure(FAIL_DENSITY, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif x[0] < bounds[0] or x[0] > bounds[1] or x[1] < bounds[2]:
         report_failure(FAIL_WALL, i, r, x, w, fail_info, fail_vals, pid, clock)
     elif x[1] >= bounds[3] and p.excluded_max >= 0:
-        return FLUID_EXCLUDE
-    return FLUID_OK
-
-
-@wp.kernel
-def count_excluded(kind: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), world: wp.array(dtype=wp.int32),
-                   p: SphParams, counts: wp.array(dtype=wp.int32), fail_info: wp.array(dtype=wp.int32, ndim=2),
-                   fail_vals: wp.array(dtype=wp.float64, ndim=2), pos: wp.array(dtype=wp.vec2d),
-                   clock: wp.array(dtype=wp.float64, ndim=2)):
-    """counts[tank] += the tank's excluded particles (counts zeroed before); the one past the cap
-    (p.excluded_max) fails its tank (FAIL_EXCLUDED, value = the cap)."""
-    i = wp.tid()
-    if kind[i] != KIND_EXCLUDED:
-        return
-    w = world[pid[i]]
-    seen = wp.atomic_add(counts, w, 1)
-    if seen == p.excluded_max:
-        report_failure(FAIL_EXCLUDED, i, float(p.excluded_max), pos[i], w, fail_info, fail_vals, pid, clock)
+        outcome = FLUID_EXCLUDE
+    if outcome == FLUID_EXCLUDE:
+        if wp.atomic_add(excluded, w, 1) >= p.excluded_max:
+            report_failure(FAIL_EXCLUDED, i, float(p.excluded_max), x, w, fail_info, fail_vals, pid, clock)
+    return outcome
 
 
 @wp.func
@@ -289,7 +279,8 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
                          mass: wp.array(dtype=float),
                          o_pos: wp.array(dtype=wp.vec2d), o_vel: wp.array(dtype=wp.vec2), o_rho: wp.array(dtype=float),
                          o_pid: wp.array(dtype=wp.int32), o_kind: wp.array(dtype=wp.int32), o_mass: wp.array(dtype=float),
-                         fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2)):
+                         excluded: wp.array(dtype=wp.int32), fail_info: wp.array(dtype=wp.int32, ndim=2),
+                         fail_vals: wp.array(dtype=wp.float64, ndim=2)):
     """Full step from the start-of-step values with the mid-step rates; shifting; health checks.
 
     Reads the predictor's buffer and writes the step's result, slot for slot, into the State's
@@ -323,7 +314,7 @@ def symplectic_corrector(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2)
         o_pos[i] = x
         o_vel[i] = v
         o_rho[i] = r
-        if check_fluid(i, x, v, r, p, bounds[w], w, fail_info, fail_vals, pid, clock) == FLUID_EXCLUDE:
+        if check_fluid(i, x, v, r, p, bounds[w], w, excluded, fail_info, fail_vals, pid, clock) == FLUID_EXCLUDE:
             # Frozen where the step started (inside the grid), at rest and at rho0, out of every sum.
             o_kind[i] = KIND_EXCLUDED
             o_pos[i] = x0
@@ -345,7 +336,7 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
                   drho_dt: wp.array(dtype=float), accel: wp.array(dtype=wp.vec2),
                   grad_c: wp.array(dtype=wp.vec2), div_r: wp.array(dtype=float),
                   pos: wp.array(dtype=wp.vec2d), vel: wp.array(dtype=wp.vec2), rho: wp.array(dtype=float),
-                  vel_prev: wp.array(dtype=wp.vec2), rho_prev: wp.array(dtype=float),
+                  vel_prev: wp.array(dtype=wp.vec2), rho_prev: wp.array(dtype=float), excluded: wp.array(dtype=wp.int32),
                   fail_info: wp.array(dtype=wp.int32, ndim=2), fail_vals: wp.array(dtype=wp.float64, ndim=2)):
     """Verlet (DualSPHysics form): leapfrog from n-1 over the two steps' span (2 dt when they are equal), an
     Euler step every verlet_euler_every. The span is the two actual steps: a step shortened to land on an
@@ -381,7 +372,7 @@ def verlet_update(p: SphParams, clock: wp.array(dtype=wp.float64, ndim=2), steps
         xn = wp.vec2d(x[0] + wp.float64(dx[0]), x[1] + wp.float64(dx[1]))
         pos[i] = xn
         rho[i] = r_new
-        if check_fluid(i, xn, v_new, r_new, p, bounds[w], w, fail_info, fail_vals, pid, clock) == FLUID_EXCLUDE:
+        if check_fluid(i, xn, v_new, r_new, p, bounds[w], w, excluded, fail_info, fail_vals, pid, clock) == FLUID_EXCLUDE:
             kind[i] = KIND_EXCLUDED  # frozen where the step started, as in symplectic_corrector
             pos[i] = x
             vel[i] = wp.vec2(0.0, 0.0)

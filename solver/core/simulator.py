@@ -31,7 +31,7 @@ FAILURE_REASONS = {
     common.FAIL_DOMAIN: "particle left the domain (above the walls or outside the cell grid)",
     common.FAIL_WALL: "fluid particle passed through a wall (checks.wall_tolerance_dp)",
     common.FAIL_DT: "time step collapsed below checks.min_dt_fraction of the acoustic step (or non-finite forces)",
-    common.FAIL_EXCLUDED: "more fluid particles excluded (density out of its band or above the walls) than checks.max_excluded_fraction allows (the value: the most allowed; the particle and place: one of those excluded, where it was frozen)",
+    common.FAIL_EXCLUDED: "more fluid particles excluded (density out of its band or above the walls) than checks.max_excluded_fraction allows (the value: the most allowed; the particle: the one past it, where its step took it)",
 }
 
 # Largest PTO damping accepted (N m s/rad per m): far beyond any real PTO (the paper's are 10-100),

@@ -23,10 +23,11 @@ largest value over the table's dampings; a case pairs rows of equal shape, wave 
 6. ``cf_falls_with_depth``: the capture factor falls as the water deepens (section 5, 4): per layout,
    spacing and shape over conditions of two depths or more, the best capture factor averaged per
    depth; holds where it falls from each depth to the next in more than half the curves.
-7. ``optimum_damping_when_deeper``: with water deeper than the flap's top, the capture factor has an
-   optimum damping (section 5, 4): holds where more than half of those curves of three dampings or
-   more peak inside the damping range, not at its ends (the fraction for the other curves is given
-   beside it).
+7. ``optimum_damping_when_deeper``: with water deeper than the flap's top (by more than
+   LEVEL_TOLERANCE_M), the capture factor has an optimum damping (section 5, 4): holds where more than
+   half of those curves of three dampings or more peak inside the damping range, not at its ends. The
+   fractions for water level with the flap's top (WC3-4) and below it (WC1-2), where the paper's CF
+   falls from the least damping on, are given beside it.
 8. ``flap_one_beats_flap_two``: the flap nearer the paddle absorbs more (section 4.2): holds where
    power_0 > power_1 in more than half the dual rows.
 
@@ -47,6 +48,16 @@ from .plot_sweep import _by, _spacing, config_for, healthy, read_table
 
 SINGLE_CF_LIMIT = 0.5  # a 2D body radiating symmetrically absorbs at most half the incident flux
 ONE_WAVELENGTH = 1.0
+# Water within this of the flap's top is level with it: WC3-4's 0.448 m stands 3 mm over the 0.445 m flap,
+# and the paper counts them as "the flap's height" (its Fig. 9), apart from WC5-6's submerged flap (Fig. 10).
+LEVEL_TOLERANCE_M = 0.01
+
+
+def submergence(depth_m: float, flap_top_m: float) -> str:
+    """'submerged', 'level' or 'piercing': the water against the flap's top (LEVEL_TOLERANCE_M)."""
+    if depth_m > flap_top_m + LEVEL_TOLERANCE_M:
+        return "submerged"
+    return "level" if depth_m >= flap_top_m - LEVEL_TOLERANCE_M else "piercing"
 
 
 @dataclass
@@ -170,26 +181,29 @@ def cf_falls_with_depth(rows, scene) -> Verdict:
 
 
 def optimum_damping_when_deeper(rows, scene) -> Verdict:
-    paper = "With water deeper than the flap there is an optimum PTO damping (section 5, 4)."
-    inside = {True: [0, 0], False: [0, 0]}  # submerged flap? -> [curves peaking inside, curves]
+    paper = ("With water deeper than the flap there is an optimum PTO damping; with the water at the flap's top "
+             "or below it, CF falls from the least damping on (section 5, 4; Figs. 8-10).")
+    # submergence -> [curves peaking inside the damping range, curves]
+    inside = {"submerged": [0, 0], "level": [0, 0], "piercing": [0, 0]}
     for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
         s = scene(key[3])
         dampings = sorted({r["damping"] for r in group})
         if s is None or len(dampings) < 3:
             continue
         peak = max(group, key=lambda r: r["capture_factor_total"])["damping"]
-        tally = inside[s[0] > s[1]]
+        tally = inside[submergence(*s)]
         tally[0] += dampings[0] < peak < dampings[-1]
         tally[1] += 1
-    (k, n), (k_other, n_other) = inside[True], inside[False]
-    other = f"; flaps reaching the surface: {k_other} of {n_other}" if n_other else ""
+    (k, n) = inside["submerged"]
+    others = [(k_o, n_o, name) for name, (k_o, n_o) in inside.items() if name != "submerged" and n_o]
+    other = "".join(f"; water {'level with' if name == 'level' else 'below'} the flap's top: {k_o} of {n_o} peak inside"
+                    for k_o, n_o, name in others)
+    counts = {f"{name}_{what}": v for name, (k_i, n_i) in inside.items() for what, v in (("inside", k_i), ("curves", n_i))}
     if not n:
         return Verdict("optimum_damping_when_deeper", paper, None,
-                       f"no curve of three dampings or more with water deeper than the flap{other}",
-                       {"curves_other": n_other, "inside_other": k_other})
+                       f"no curve of three dampings or more with water deeper than the flap{other}", counts)
     return Verdict("optimum_damping_when_deeper", paper, _most(k, n),
-                   f"with water deeper than the flap, {k} of {n} CF curves peak inside the damping range{other}",
-                   {"curves": n, "inside": k, "curves_other": n_other, "inside_other": k_other})
+                   f"with water deeper than the flap, {k} of {n} CF curves peak inside the damping range{other}", counts)
 
 
 def flap_one_beats_flap_two(rows, scene=None) -> Verdict:

@@ -46,7 +46,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 SHAPES = ("rectangular", "cylindrical", "elliptical", "diamond")  # the paper's order; other shapes follow
 MARKERS = "osD^v<>p"
-OPTIONAL_COLUMNS = ("calibration_factor", "incident_height_measured_m")  # added after the first tables
+OPTIONAL_COLUMNS = ("calibration_factor", "incident_height_measured_m", "excluded_particles")  # added after the first tables
 THEORY_POINTS = 40
 DAMPING_LABEL = "PTO damping (N m s/rad per m)"
 

@@ -81,6 +81,20 @@ def test_depth_claims_name_a_condition_without_a_config():
     assert v.holds is None and "wc9" in v.evidence
 
 
+def test_water_a_few_mm_over_the_flaps_top_is_level_with_it_not_deeper():
+    """WC3-4's 0.448 m of water over the 0.445 m flap is the paper's "flap height" case (Fig. 9): a CF
+    peak there is no evidence for the claim about deeper water, and is reported beside it."""
+    assert [conclusions.submergence(d, FLAP_TOP_M) for d in (0.358, 0.448, 0.538)] == ["piercing", "level", "submerged"]
+    peaked = grid(paper_like, shapes=("rectangular",), wcs=("wc4",))
+    peaked = [dict(r, power_total_w=p, capture_factor_total=p / 2) for r, p in
+              zip(peaked, [1 - (r["damping"] - 40.0) ** 2 / 1e4 for r in peaked])]
+    v = conclusions.optimum_damping_when_deeper(peaked, scene)
+    assert v.holds is None and "level with the flap's top: 4 of 4 peak inside" in v.evidence
+    both = peaked + grid(paper_like, shapes=("rectangular",), wcs=("wc5",))
+    v = conclusions.optimum_damping_when_deeper(both, scene)
+    assert v.holds is True and v.counts["level_curves"] == 4 and v.counts["submerged_curves"] == 4
+
+
 def test_the_command_writes_the_table_of_verdicts(tmp_path, capsys):
     table = write(tmp_path / "sweep", grid(paper_like) + [row("bad", [0.0], damping=200.0, diverged=True)])
     assert cli.main(["conclusions", str(table)]) == 0

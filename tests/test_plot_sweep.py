@@ -88,6 +88,14 @@ def test_compare_gives_the_percent_difference(tmp_path, capsys):
     assert (tmp_path / "out" / "speed_accuracy.png").is_file()
 
 
+def test_a_table_from_before_the_later_columns_reads_with_them_empty(tmp_path):
+    old = tmp_path / "old.parquet"
+    later = list(plot_sweep.OPTIONAL_COLUMNS)
+    pq.write_table(pa.Table.from_pylist([row("a", [1.0])]).drop(later), old)
+    (r,) = plot_sweep.read_table(old)
+    assert r["power_total_w"] == 1.0 and all(r[c] is None for c in later)
+
+
 def test_bad_input_exits_2_naming_the_file(tmp_path, capsys):
     missing = tmp_path / "nothere.parquet"
     garbage = tmp_path / "garbage.parquet"

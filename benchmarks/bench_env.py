@@ -6,7 +6,10 @@ TankBatch.state_dict written as a compressed .npz, then read and loaded back).
                                    [--num-envs 1,4] [--control-interval-s 0.05] [--steps 5]
                                    [--warmup-s S] [--warm-phases K] [--out FILE.json]
 
-The warm-up is timed in a fresh cache folder, so it is the one-off cost of a new scene.
+The warm-up is timed in a fresh cache folder, so it is the one-off cost of a new scene. With --profile (CUDA)
+each batch size also gets the GPU time per solver step of each kernel over 8 eagerly launched steps
+(solver.running.bench.profile_kernels), beside the graphed wall time per solver step of the timed control
+steps: a kernel sum well below that wall time is time the GPU waits on launches or the host.
 """
 
 from __future__ import annotations
@@ -44,7 +47,7 @@ def checkpoint_cost(venv, path: Path) -> dict:
 
 
 def bench(config: str, device: str | None, num_envs: list[int], control_interval_s: float, steps: int,
-          warmup_s: float | None, warm_phases: int, overrides: list[str] = ()) -> dict:
+          warmup_s: float | None, warm_phases: int, overrides: list[str] = (), profile: bool = False) -> dict:
     import numpy as np
 
     import owsc_env
@@ -79,7 +82,13 @@ def bench(config: str, device: str | None, num_envs: list[int], control_interval
                 out["vector"].append({"num_envs": n, "reset_wall_s": t_reset, "step_wall_s": step,
                                       "env_steps_per_s": n / step, "env_overhead": 1.0 - sim_share,
                                       "solver_steps_per_control_step": (venv.sim.batch_steps - batch0) / steps,
-                                      "particle_steps_per_s": venv.sim.model.n * (venv.sim.batch_steps - batch0) / sum(times)})
+                                      "particle_steps_per_s": venv.sim.model.n * (venv.sim.batch_steps - batch0) / sum(times),
+                                      "wall_ms_per_solver_step": 1e3 * sum(times) / (venv.sim.batch_steps - batch0)})
+                if profile:
+                    from solver.running.bench import profile_kernels
+
+                    kernels = profile_kernels(venv.sim, 8)
+                    out["vector"][-1].update(kernel_ms_per_step=kernels, kernel_sum_ms_per_step=sum(kernels.values()))
                 out["vector"][-1].update(checkpoint_cost(venv, Path(cache) / f"checkpoint_{n}.npz"))
                 venv.close()
     return out
@@ -96,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--warm-phases", type=int, default=2)
     p.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
                    help="config override, as for owsc run")
+    p.add_argument("--profile", action="store_true", help="also time each kernel per solver step (CUDA)")
     p.add_argument("--out", default=None, help="also write the results here (JSON)")
     args = p.parse_args(argv)
     try:
@@ -108,7 +118,7 @@ def main(argv: list[str] | None = None) -> int:
 
     wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
     res = bench(args.config, args.device, num_envs, args.control_interval_s, args.steps, args.warmup_s, args.warm_phases,
-                args.overrides)
+                args.overrides, args.profile)
     print(f"{res['device']}, {res['particles_per_tank']} particles per tank, control interval {args.control_interval_s} s")
     print(f"warm-up {res['warm_up_wall_s']:.2f} s (once per scene), make from the disk cache {res['make_from_disk_cache_wall_s']:.2f} s")
     print(f"OWSCEnv: reset {res['single']['reset_wall_s'] * 1e3:.2f} ms, step {res['single']['step_wall_s']:.3f} s")
@@ -118,6 +128,10 @@ def main(argv: list[str] | None = None) -> int:
               f"{v['solver_steps_per_control_step']:.0f} solver steps, {v['particle_steps_per_s']:.3g} particle-steps/s; "
               f"checkpoint {v['checkpoint_bytes'] / 1e6:.2f} MB, save {v['checkpoint_save_wall_s']:.2f} s, "
               f"load {v['checkpoint_load_wall_s']:.2f} s")
+        if v.get("kernel_ms_per_step"):
+            top = ", ".join(f"{k} {ms:.3f}" for k, ms in list(v["kernel_ms_per_step"].items())[:8])
+            print(f"  per solver step: wall {v['wall_ms_per_solver_step']:.3f} ms (graphed), kernels {v['kernel_sum_ms_per_step']:.3f} ms "
+                  f"(eager); the most (ms): {top}")
     if args.out:
         from solver.running import output
         output.write_json(args.out, res)

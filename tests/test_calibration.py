@@ -67,6 +67,39 @@ def test_calibrate_iterates_records_and_caches(tmp_path, monkeypatch):
     assert len(runs) == 4  # ... another wave is calibrated afresh
 
 
+def test_a_sibling_tanks_factor_is_the_first_guess_and_each_tank_is_still_measured(tmp_path, monkeypatch):
+    """The dual layouts' empty tanks differ from the single's only behind the first flap: a layout whose
+    sibling is calibrated starts from its factor and, landing within tolerance, takes one run, in its own tank."""
+    runs = []
+
+    def fake_run_case(cfg, out_dir, device=None, **_):
+        s, length = cfg.waves.generation_height_scale, cfg.tank.length_m
+        runs.append((s, length))
+        return {"wave_height_structure_m": cfg.waves.height_m * 0.85 * s * (1 + 0.001 * length), "wall_time_s": 1.0,
+                "device": "fake"}
+
+    import solver.running.runner as runner
+    monkeypatch.setattr(runner, "run_case", fake_run_case)
+    quiet = dict(tolerance=0.02, log=lambda s: None)
+    single = cal.calibrate(load_config(TINY, LONG + ["flaps.count=1"]), "cpu", tmp_path, **quiet)
+    assert len(single.iterations) == 2 and single.iterations[0]["scale"] == 1.0
+    dual_cfg = load_config(TINY, LONG + ["flaps.count=2", "flaps.spacing_wavelengths=0.5"])
+    assert cal.empty_tank_config(dual_cfg).tank.length_m > runs[0][1]
+    dual = cal.calibrate(dual_cfg, "cpu", tmp_path, **quiet)
+    assert dual.key != single.key and not dual.cached
+    assert len(dual.iterations) == 1 and dual.iterations[0]["scale"] == single.factor
+    assert dual.iterations[0]["scale_from"] == single.key and dual.converged
+    assert runs[-1] == (single.factor, cal.empty_tank_config(dual_cfg).tank.length_m)  # measured in its own tank
+    # another wave has no sibling: it starts from 1
+    other = cal.calibrate(load_config(TINY, LONG + ["waves.height_m=0.03"]), "cpu", tmp_path, **quiet)
+    assert other.iterations[0]["scale"] == 1.0 and "scale_from" not in other.iterations[0]
+    # a sibling that did not converge gives no guess
+    stored = cal.result_path(single.key, tmp_path)
+    stored.write_text(stored.read_text().replace('"converged": true', '"converged": false'))
+    cal.result_path(dual.key, tmp_path).unlink()
+    assert cal.calibrate(dual_cfg, "cpu", tmp_path, **quiet).iterations[0]["scale"] == 1.0
+
+
 def test_calibration_runs_with_the_cases_speed_knobs_and_shares_its_cache_across_them(tmp_path, monkeypatch):
     seen = []
 

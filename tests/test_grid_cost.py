@@ -42,6 +42,13 @@ def test_steps_follow_the_cfl_and_shapes_share_a_calibration(tmp_path):
     # particles take the water's place on the lattice), its steps the same
     full_tank = 2 * 3.0 * single["particles_per_tank"] * single["steps_estimated"] / (1000 * 500)
     assert single["calibration_gpu_s"] == pytest.approx(full_tank, rel=0.05)
+    # the dual's empty tank is the single's but longer (a sibling): it starts from the single's factor, one run
+    dual = next(r for r in rows if paid[r["batch"]] and r["batch"].startswith("dual"))
+    one_run = 3.0 * dual["particles_per_tank"] * dual["steps_estimated"] / (1000 * 500)
+    assert dual["calibration_gpu_s"] == pytest.approx(one_run, rel=0.05)
+    both = grid_cost.project(str(grid), reference=TINY_SINGLE, reference_particles=1000, reference_steps=500,
+                             reference_tank_s=2.0, reference_calibration_run_s=3.0, sibling_calibration_runs=2)
+    assert [r["calibration_gpu_s"] for r in both][2] == pytest.approx(2 * dual["calibration_gpu_s"])
 
 
 def test_overrides_apply_to_every_case():

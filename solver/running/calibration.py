@@ -11,7 +11,11 @@ measured height is within ``tolerance`` of H, for at most ``max_iterations`` run
     s_0 = 1, s_1 = H / H_0, then the secant through the last two runs,
     s_{k+1} = s_k + (H - H_k) (s_k - s_{k-1}) / (H_k - H_{k-1})  (the ratio again where that slope is not positive),
 
-and keeps the run closest to H.
+and keeps the run closest to H. Where the cache holds a converged calibration of a *sibling* tank (the same
+empty tank but for its length: the layouts of one wave condition, whose first flap stands at the same
+distance from the paddle and whose tanks differ only behind it), s_0 is that calibration's factor instead
+of 1, so a layout that lands within tolerance at once takes one run instead of two. Each tank is still
+measured in its own run; only the first guess is shared.
 
 The measured height is the first harmonic at the structure gauge over the whole periods after the
 wave's arrival (``wave_height_structure_m`` of the waves case; a JONSWAP sea: ``hm0_structure_m``).
@@ -113,6 +117,41 @@ def cache_key(empty: Config) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+def upstream_key(empty: Config) -> str:
+    """cache_key without the tank's length: equal for the sibling tanks whose calibrations give a first guess."""
+    return cache_key(dataclasses.replace(empty, tank=dataclasses.replace(empty.tank, length_m=1.0)))
+
+
+def sibling_calibration(upstream: str, cache_dir: str | Path | None, tolerance: float) -> dict | None:
+    """The stored calibration (its JSON) of a sibling tank that converged to ``tolerance`` or better, or None;
+    of several, the one of the first key in sort order."""
+    folder = result_path("x", cache_dir).parent
+    for path in sorted(folder.glob("*.json")) if folder.is_dir() else []:
+        if path.name.endswith(".runs.json"):
+            continue
+        try:
+            stored = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        if _stored_upstream_key(stored) == upstream and stored.get("converged") and stored.get("tolerance", 1) <= tolerance:
+            return stored
+    return None
+
+
+def _stored_upstream_key(stored: dict) -> str | None:
+    """A stored calibration's upstream key; for one written before the key was kept, rebuilt from its empty
+    tank where that tank's key is still its own (made by this code)."""
+    if "upstream_key" in stored:
+        return stored["upstream_key"]
+    from ..config import config_from_dict
+
+    try:
+        empty = config_from_dict(stored["empty_tank"])
+    except (KeyError, TypeError, ValueError):
+        return None
+    return upstream_key(empty) if cache_key(empty) == stored.get("key") else None
+
+
 def result_path(key: str, cache_dir: str | Path | None = None) -> Path:
     """Where the calibration of cache key ``key`` is kept (CACHE/calibration/<key>.json)."""
     return Path(cache_dir or output.default_cache_dir()) / "calibration" / f"{key}.json"
@@ -166,7 +205,12 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
     if iterations:
         log(f"calibration: {len(iterations)} earlier run(s) from {runs_path}")
     done = any(abs(it["error"]) <= tolerance for it in iterations)
-    scale = next_scale(iterations, target) if iterations else 1.0
+    upstream = upstream_key(empty)
+    sibling = None if iterations else sibling_calibration(upstream, cache_dir, tolerance)
+    scale = next_scale(iterations, target) if iterations else (sibling["factor"] if sibling else 1.0)
+    if sibling:
+        log(f"calibration: first scale {scale:.4f} from the calibration of a sibling tank ({sibling['key']}: same wave, "
+            f"dp and tank up to its length)")
     for k in range(len(iterations), 0 if done else max_iterations):
         run_cfg = dataclasses.replace(empty, waves=dataclasses.replace(empty.waves, generation_height_scale=scale),
                                       run=dataclasses.replace(empty.run, progress=False, **speed))
@@ -182,6 +226,8 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
         error = measured / target - 1
         iterations.append({"scale": scale, "measured_height_m": measured, "error": error,
                            "wall_time_s": summary["wall_time_s"], "device": summary.get("device")})
+        if k == 0 and sibling:
+            iterations[-1]["scale_from"] = sibling["key"]
         output.write_json(runs_path, {"iterations": iterations})
         log(f"calibration {k + 1}: scale {scale:.4f} -> H {measured:.5g} m ({100 * error:+.2f} % of {target:g} m)")
         if abs(error) <= tolerance:
@@ -191,6 +237,7 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
     result = Calibration(factor=best["scale"], target_height_m=target, measured_height_m=best["measured_height_m"],
                          converged=abs(best["error"]) <= tolerance, iterations=iterations, key=key)
     output.write_json(path, {**result.to_dict(), "tolerance": tolerance, "max_iterations": max_iterations,
-                             "format": FORMAT, "device": iterations[-1].get("device"), "empty_tank": empty.to_dict()})
+                             "format": FORMAT, "device": iterations[-1].get("device"), "upstream_key": upstream,
+                             "empty_tank": empty.to_dict()})
     runs_path.unlink(missing_ok=True)
     return result

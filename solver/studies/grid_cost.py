@@ -11,7 +11,10 @@ seconds in a batch then go with particles x steps at the measured case's rate. E
 calibration, ``--calibration-runs`` runs of its empty tank (the particles of that tank, without flaps) alone
 at the measured calibration's rate, once for the batches whose empty tank has the same calibration cache key
 (solver.running.calibration.cache_key: the four shapes of a layout share one); ``None`` where the runs are
-too short to calibrate.
+too short to calibrate. A calibration whose sibling tank (the same empty tank up to its length: the dual
+layouts of a condition after its single one) comes earlier in the grid starts from that sibling's factor
+and is counted as ``--sibling-calibration-runs`` runs (default 1: the guess lands within tolerance at once;
+an expectation until the grid's dual layouts are calibrated, not a measurement).
 
 The defaults are the measured WC4 case (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15"):
 rectangular single flap, H/dp 15, DBC walls, one H100: 81,081 particles, 106,970 steps, 25.28 s a tank in
@@ -40,7 +43,7 @@ from ..config import load_config
 from ..core.constants import smoothing_length, sound_speed_m_s
 from ..errors import ConfigError
 from ..running import output
-from ..running.calibration import cache_key, empty_tank_config
+from ..running.calibration import cache_key, empty_tank_config, upstream_key
 from ..running.grid import GridRun, expand_grid
 from ..scene.build import build_scene
 
@@ -50,6 +53,7 @@ REFERENCE_STEPS = 106_970
 REFERENCE_TANK_S = 25.28  # GPU seconds a tank, six tanks in one batch (H100)
 REFERENCE_CALIBRATION_RUN_S = 44.5  # GPU seconds of one empty-tank run, alone (H100)
 CALIBRATION_RUNS = 2  # runs a layout's calibration takes: two in every measured case (RESULTS.md, the WC4 sweeps)
+SIBLING_CALIBRATION_RUNS = 1  # runs where a sibling tank's factor is the first guess (expected, not yet measured)
 
 
 def sound_bound_steps(cfg, cfl: float | None = None) -> float:
@@ -82,11 +86,19 @@ def calibration_work(cfg, cfl: float | None = None) -> tuple[str, float] | None:
     return cache_key(empty), particles * steps
 
 
+def calibration_sibling_key(cfg) -> str | None:
+    """The key a case's calibration shares with its sibling tanks (calibration.upstream_key), or None."""
+    try:
+        return upstream_key(empty_tank_config(cfg))
+    except ConfigError:
+        return None
+
+
 def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRATION_RUNS, reference=REFERENCE_CASE,
             reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
             reference_tank_s: float = REFERENCE_TANK_S,
             reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=(),
-            done: dict[str, float] | None = None) -> list[dict]:
+            done: dict[str, float] | None = None, sibling_calibration_runs: int = SIBLING_CALIBRATION_RUNS) -> list[dict]:
     """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds; ``overrides``
     (KEY=VALUE, as ``owsc sweep --set``) on top of every case. With ``done`` (case name -> measured GPU
     seconds a tank, a sweep table's ``wall_time_per_tank_s``), each row also has ``cases_done``,
@@ -103,10 +115,12 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     for key, runs in batches.items():
         cfg = load_config(key[0], list(key[1]) + list(overrides))
         particles, bound_steps = tank_work(cfg, cfl)
-        laid_out.append((runs, particles, step_factor * bound_steps, calibration_work(cfg, cfl) if calibration_runs else None))
-    made = {c[0] for runs, _, _, c in laid_out if c is not None and done and any(r.name in done for r in runs)}
-    rows, calibrated = [], set()
-    for runs, particles, steps, calibration in laid_out:
+        calibration = calibration_work(cfg, cfl) if calibration_runs else None
+        laid_out.append((runs, particles, step_factor * bound_steps, calibration,
+                         calibration_sibling_key(cfg) if calibration else None))
+    made = {c[0] for runs, _, _, c, _ in laid_out if c is not None and done and any(r.name in done for r in runs)}
+    rows, calibrated, siblings = [], set(), set()
+    for runs, particles, steps, calibration, sibling in laid_out:
         tank_s = particles * steps * per_particle_step
         if calibration is None:
             calibration_s = None if calibration_runs else 0.0
@@ -114,7 +128,9 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             calibration_s = 0.0
         else:
             calibrated.add(calibration[0])
-            calibration_s = calibration_runs * calibration[1] * step_factor * calibration_per_particle_step
+            n_runs = min(calibration_runs, sibling_calibration_runs) if sibling in siblings else calibration_runs
+            siblings.add(sibling)
+            calibration_s = n_runs * calibration[1] * step_factor * calibration_per_particle_step
         row = {"batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
                "steps_estimated": round(steps), "tank_gpu_s": tank_s, "cases_gpu_s": len(runs) * tank_s,
                "calibration_gpu_s": calibration_s}
@@ -158,6 +174,8 @@ def main(argv=None) -> int:
     ap.add_argument("--cfl", type=float, default=None, help="project the grid at this sph.cfl (default: each config's)")
     ap.add_argument("--calibration-runs", type=int, default=CALIBRATION_RUNS,
                     help=f"empty-tank runs a batch's calibration takes (default {CALIBRATION_RUNS})")
+    ap.add_argument("--sibling-calibration-runs", type=int, default=SIBLING_CALIBRATION_RUNS,
+                    help=f"runs of a calibration whose sibling tank is calibrated before it (default {SIBLING_CALIBRATION_RUNS})")
     ap.add_argument("--calibrated", action="store_true", help="the calibrations are cached: count none")
     ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                     help="config override on top of every case, as owsc sweep --set (repeatable)")
@@ -169,6 +187,8 @@ def main(argv=None) -> int:
         ap.error(f"argument --cfl: must be a number above 0, got {a.cfl:g}")
     if a.calibration_runs < 0:
         ap.error(f"argument --calibration-runs: must be 0 or more, got {a.calibration_runs}")
+    if a.sibling_calibration_runs < 1:
+        ap.error(f"argument --sibling-calibration-runs: must be 1 or more, got {a.sibling_calibration_runs}")
     if not Path(a.grid).is_file():
         ap.error(f"grid file {a.grid} does not exist")
     done = None
@@ -180,7 +200,8 @@ def main(argv=None) -> int:
         except (KeyError, ValueError, OSError) as e:  # not a sweep table
             ap.error(f"argument --table: {a.table} is not an owsc sweep table ({e})")
     try:
-        rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done)
+        rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done,
+                       sibling_calibration_runs=a.sibling_calibration_runs)
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
     for r in rows:

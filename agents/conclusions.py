@@ -13,7 +13,8 @@ largest value over the table's dampings; a case pairs rows of equal shape, wave 
    condition with two shapes or more, the shape of the best total power; holds where rectangular is
    the best in more than half of them.
 2. ``single_cf_at_most_half``: a single flap's capture factor stays at or below 0.5, the limit of a
-   two-dimensional body that radiates to both sides: holds where no single row exceeds it.
+   two-dimensional body that radiates to both sides: holds where no single row exceeds it. Where the table has
+   the clean window's CF (before the paddle returns the flaps' reflections), its largest is given beside it.
 3. ``dual_beats_single``: the dual total exceeds the single power in most cases (section 5, 2).
 4. ``dual_below_two_singles``: the dual total is below twice the single power, two isolated flaps
    (section 5): holds where it is in every case.
@@ -105,10 +106,16 @@ def single_cf_at_most_half(rows, scene=None) -> Verdict:
         return Verdict("single_cf_at_most_half", paper, None, "no single-flap rows")
     top = max(single, key=lambda r: r["capture_factor_total"])
     above = sum(r["capture_factor_total"] > SINGLE_CF_LIMIT for r in single)
-    return Verdict("single_cf_at_most_half", paper, above == 0,
-                   f"largest single CF {top['capture_factor_total']:.3g} ({top['case']}); {above} of {len(single)} "
-                   f"rows above {SINGLE_CF_LIMIT}", {"rows": len(single), "above": above,
-                                                     "max_cf": top["capture_factor_total"], "max_case": top["case"]})
+    counts = {"rows": len(single), "above": above, "max_cf": top["capture_factor_total"], "max_case": top["case"]}
+    evidence = f"largest single CF {top['capture_factor_total']:.3g} ({top['case']}); {above} of {len(single)} rows above {SINGLE_CF_LIMIT}"
+    clean = [r for r in single if r.get("capture_factor_clean_total") is not None]
+    if clean:  # the same flaps before the paddle returns their reflections: the open-sea bound applies there
+        top_clean = max(clean, key=lambda r: r["capture_factor_clean_total"])
+        above_clean = sum(r["capture_factor_clean_total"] > SINGLE_CF_LIMIT for r in clean)
+        evidence += (f"; over the clean window largest {top_clean['capture_factor_clean_total']:.3g} "
+                     f"({top_clean['case']}), {above_clean} of {len(clean)} above")
+        counts.update(clean_rows=len(clean), clean_above=above_clean, max_clean_cf=top_clean["capture_factor_clean_total"])
+    return Verdict("single_cf_at_most_half", paper, above == 0, evidence, counts)
 
 
 def _pairs(rows):

@@ -46,7 +46,8 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 SHAPES = ("rectangular", "cylindrical", "elliptical", "diamond")  # the paper's order; other shapes follow
 MARKERS = "osD^v<>p"
-OPTIONAL_COLUMNS = ("calibration_factor", "incident_height_measured_m", "excluded_particles")  # added after the first tables
+OPTIONAL_COLUMNS = ("calibration_factor", "incident_height_measured_m", "excluded_particles", "clean_window_start_s",
+                    "clean_window_end_s", "power_clean_total_w", "capture_factor_clean_total")  # added after the first tables
 THEORY_POINTS = 40
 DAMPING_LABEL = "PTO damping (N m s/rad per m)"
 

@@ -41,7 +41,10 @@ mean PTO power ``power_total_w`` and ``power_<f>_w`` (W/m, from the absorbed-ene
 window), ``capture_factor_total`` and ``capture_factor_<f>`` (over ``incident_energy_flux_w_m``, the
 energy flux of the target wave by linear theory, eq. 17 of the paper, 1 m of flap width: the P_inc of
 the env's reward and of owsc run's capture_factor), ``angle_amplitude_<f>_rad`` (first harmonic over
-the window), ``window_start_s``, ``window_end_s``, ``dp_m``, ``particles_per_tank``, ``tanks_in_batch``,
+the window), ``window_start_s``, ``window_end_s``; ``clean_window_start_s``, ``clean_window_end_s``,
+``power_clean_total_w`` and ``capture_factor_clean_total`` over the clean window (clean_window: the whole
+periods before the paddle sends the flaps' reflections back, the flaps in the incident wave alone; null where
+none fits, as for two flaps, and in tables written before these columns), ``dp_m``, ``particles_per_tank``, ``tanks_in_batch``,
 ``wall_time_per_tank_s`` (the batch's wall time, env and warm-up included, over its tanks), ``device``,
 ``excluded_particles`` (fluid particles the tank had excluded at the episode's end, or when it diverged,
 with checks.max_excluded_fraction > 0; 0 without; null in tables written before the column), ``diverged`` and ``divergence`` (what failed; null when healthy; dp, particles and device are null where
@@ -179,6 +182,28 @@ def measure(t_s, angle_rad, energy_j, damping, scene) -> dict:
                          max(power_window_earliest_s(scene, t_s[-1]), t_s[0]))
 
 
+CLEAN_START_SLACK_PERIODS = 0.05
+
+
+def clean_window(t_s, scene) -> tuple[float, float] | None:
+    """The clean window of a tank's samples ``t_s`` (s), or None where it holds no whole period: the whole
+    periods of the table's window grid (counted back from the last sample, so their ends are samples) that
+    begin once full-height waves have reached the last flap and swung it for a period (ramp + x_last / c_g
+    + T) and end by the time the first flap's reflection, sent back by the paddle (which absorbs nothing),
+    returns to that flap (3 x_first / c_g; owsc_env.warm_start.clean_window_s). Over it the flaps work in
+    the incident wave alone, as in an open sea; the table's window, later, holds the re-reflected waves too.
+    configs/paper gives 1-2 periods for a single flap and none for two."""
+    t = np.asarray(t_s, float)
+    T, c_g = scene.period_s, scene.group_velocity_m_s
+    start = scene.ramp_s + max(scene.flaps_x_m) / c_g + T
+    end = 3 * min(scene.flaps_x_m) / c_g
+    last = t[-1] - math.ceil((t[-1] - end) / T - 1e-9) * T  # the latest period boundary at or before ``end``
+    # 5 % of a period of slack at the start: configs/paper's run lengths, rounded to 0.01 s, put a period
+    # boundary a few ms before the settling time
+    n = math.floor((last - max(start, t[0])) / T + CLEAN_START_SLACK_PERIODS)
+    return (last - n * T, last) if n >= 1 else None
+
+
 def schema(max_flaps: int):
     import pyarrow as pa
 
@@ -188,7 +213,8 @@ def schema(max_flaps: int):
          ("flaps", pa.int64()), ("spacing_wavelengths", f64), ("damping", f64), ("power_total_w", f64)]
         + [(f"power_{f}_w", f64) for f in per_flap] + [("capture_factor_total", f64)]
         + [(f"capture_factor_{f}", f64) for f in per_flap] + [(f"angle_amplitude_{f}_rad", f64) for f in per_flap]
-        + [("window_start_s", f64), ("window_end_s", f64), ("incident_energy_flux_w_m", f64), ("dp_m", f64),
+        + [("window_start_s", f64), ("window_end_s", f64), ("clean_window_start_s", f64), ("clean_window_end_s", f64),
+           ("power_clean_total_w", f64), ("capture_factor_clean_total", f64), ("incident_energy_flux_w_m", f64), ("dp_m", f64),
            ("particles_per_tank", pa.int64()), ("tanks_in_batch", pa.int64()), ("wall_time_per_tank_s", f64),
            ("calibration_factor", f64), ("incident_height_measured_m", f64),
            ("device", pa.string()), ("excluded_particles", pa.int64()), ("diverged", pa.bool_()),
@@ -233,6 +259,7 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
     """The rows of ``batch`` (cases of ``group``, one layout) as the tanks of one OWSCVectorEnv; with
     ``calibration`` (solver.running.calibration.Calibration of the layout) its paddle scale; with
     ``checkpoint`` (agents.rollout_checkpoint.RolloutCheckpoint) resumed from and saved to it."""
+    from solver.bodies.flap_power import window_mean_power
     from solver.config import parse_override
     from solver.errors import SimulationDiverged
 
@@ -280,8 +307,14 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
             row.update({"diverged": not healthy, "divergence": cause,
                         "window_start_s": s["power_window_s"][0], "window_end_s": s["power_window_s"][1],
                         "incident_energy_flux_w_m": flux})
+            t_tank, clean = warmup + ep.t_s, clean_window(warmup + ep.t_s, scene)
+            if clean is not None:
+                row.update({"clean_window_start_s": clean[0], "clean_window_end_s": clean[1]})
             if healthy:
                 row.update({"power_total_w": float(power.sum()), "capture_factor_total": float(power.sum() / flux)})
+                if clean is not None:
+                    p_clean = float(window_mean_power(t_tank, np.atleast_2d(ep.energy_j[:, i].T).T, *clean).sum())
+                    row.update({"power_clean_total_w": p_clean, "capture_factor_clean_total": p_clean / flux})
                 for k in range(f.count):
                     row.update({f"power_{k}_w": float(power[k]), f"capture_factor_{k}": float(power[k] / flux),
                                 f"angle_amplitude_{k}_rad": s["theta_amplitude_rad"][k]})

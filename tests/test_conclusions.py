@@ -75,6 +75,14 @@ def test_claims_without_their_rows_are_not_testable():
     assert "no single-flap rows" in conclusions.single_cf_at_most_half([], scene).evidence
 
 
+def test_the_clean_windows_cf_is_given_beside_the_tables():
+    rows = [dict(r, capture_factor_clean_total=0.4 if r["case"].startswith("s_") else None) for r in grid(contrary)]
+    v = conclusions.single_cf_at_most_half(rows, scene)
+    assert v.holds is False and v.counts["clean_rows"] == 12 and v.counts["clean_above"] == 0
+    assert "over the clean window largest 0.4" in v.evidence
+    assert "clean" not in conclusions.single_cf_at_most_half(grid(contrary), scene).evidence
+
+
 def test_depth_claims_name_a_condition_without_a_config():
     rows = grid(paper_like, wcs=("wc1", "wc9"))
     v = conclusions.cf_falls_with_depth(rows, scene)

@@ -71,7 +71,8 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
     assert table.column_names == (["case", "layout", "shape", "wave_condition", "flaps", "spacing_wavelengths", "damping",
                                    "power_total_w"] + per_flap("power_{}_w") + ["capture_factor_total"]
                                   + per_flap("capture_factor_{}") + per_flap("angle_amplitude_{}_rad")
-                                  + ["window_start_s", "window_end_s", "incident_energy_flux_w_m", "dp_m",
+                                  + ["window_start_s", "window_end_s", "clean_window_start_s", "clean_window_end_s",
+                                     "power_clean_total_w", "capture_factor_clean_total", "incident_energy_flux_w_m", "dp_m",
                                      "particles_per_tank", "tanks_in_batch", "wall_time_per_tank_s", "calibration_factor",
                                      "incident_height_measured_m", "device", "excluded_particles",
                                      "diverged", "divergence"])
@@ -88,6 +89,7 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
         assert not r["diverged"] and r["divergence"] is None and r["device"].startswith("cpu")
         assert r["excluded_particles"] == 0  # exclusion is off in the tiny scene
         assert r["window_start_s"] == pytest.approx(0.1) and r["window_end_s"] == pytest.approx(0.9)  # one period
+        assert r["clean_window_start_s"] is None and r["power_clean_total_w"] is None  # 0.9 s: before the waves
         powers = [r[f"power_{f}_w"] for f in range(n)]
         assert all(math.isfinite(p) and p >= 0 for p in powers) and r["power_total_w"] == pytest.approx(sum(powers))
         assert r["capture_factor_total"] == pytest.approx(r["power_total_w"] / r["incident_energy_flux_w_m"])
@@ -173,6 +175,30 @@ def test_window_is_owsc_runs(config, overrides):
     assert 0 < w <= 0.1 and t[-1] == pytest.approx(end) and got == pytest.approx(ran, abs=1e-9)
     if config.endswith("wc4.yaml"):
         assert got == pytest.approx([11.54, 20.54], abs=1e-9)
+
+
+@pytest.mark.parametrize("wc, overrides, expected", [
+    ("wc1", ["flaps.count=1"], 2),  # waves settled at the flap from 7.18 s, its reflection back at 10.21 s
+    ("wc4", ["flaps.count=1"], 1),  # 9.74 s to 13.02 s
+    ("wc4", ["flaps.count=2", "flaps.spacing_wavelengths=1.35"], 0),  # settled at flap II after flap I's reflection is back
+])
+def test_the_clean_window_is_the_whole_periods_before_the_paddle_returns_the_reflection(wc, overrides, expected):
+    cfg = load_config(f"configs/paper/{wc}.yaml", overrides)
+    _, scene = resolve_wave_scene(cfg)
+    dt, w, episode = sweep.episode_plan(cfg, 0.1)
+    t = w + np.arange(round(episode / dt) + 1) * dt
+    got = sweep.clean_window(t, scene)
+    if expected == 0:
+        assert got is None
+        return
+    T, c_g = scene.period_s, scene.group_velocity_m_s
+    start, end = got
+    assert (end - start) / T == pytest.approx(expected)
+    assert end <= 3 * min(scene.flaps_x_m) / c_g + 1e-9 < end + T  # the last whole period before the return
+    assert start >= scene.ramp_s + max(scene.flaps_x_m) / c_g + T - sweep.CLEAN_START_SLACK_PERIODS * T
+    assert min(abs(t - start)) < 1e-9 and min(abs(t - end)) < 1e-9  # both ends are samples
+    window = sweep.measure(t, np.sin(t), t ** 2, np.ones_like(t), scene)["power_window_s"]
+    assert (window[1] - end) / T == pytest.approx(round((window[1] - end) / T))  # on the window's period grid
 
 
 def grid_file(tmp_path, axes: str) -> str:

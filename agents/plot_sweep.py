@@ -13,7 +13,8 @@ solver.running.output.write_png), a colour and marker per flap shape:
   of the points: the config is configs/paper/<wave_condition>.yaml, else the file of that name that the
   grid's ``base`` gives (sweep.json's ``grid``, next to TABLE), with flaps.count=1 and the row's shape (no
   other override of the grid). A submerged flap has no theory (the legend says so); nor has a condition
-  without a config (a note).
+  without a config (a note). Where rows have the clean window's capture factor (the flap before the paddle
+  returns its reflection), it is drawn beside them, dotted with hollow markers.
 - ``power_per_flap.png`` (Figs. 11-13): dual, mean power of flap 0 (solid) and flap 1 (dashed) against
   damping, a panel per wave condition (down) and spacing (across).
 - ``dual_vs_single.png`` (Figs. 14-16): dual total power over twice the single power of the same shape,
@@ -216,6 +217,10 @@ def plot_cf_vs_damping(single: list[dict], theory):
         for (shape,), g in _by(rows, "shape").items():
             st = _style(shape)
             ax.plot([r["damping"] for r in g], [r["capture_factor_total"] for r in g], "-", label=f"{shape} SPH", **st)
+            clean = [r for r in g if r.get("capture_factor_clean_total") is not None]
+            if clean:  # before the paddle returns the flap's reflection: hollow markers, dotted
+                ax.plot([r["damping"] for r in clean], [r["capture_factor_clean_total"] for r in clean], ":",
+                        mfc="none", label=f"{shape} SPH, clean window", **st)
             curve = theory(wc, shape, nu_max)
             if isinstance(curve, str):
                 missing += [curve] if curve not in missing else []

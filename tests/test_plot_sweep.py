@@ -88,6 +88,18 @@ def test_compare_gives_the_percent_difference(tmp_path, capsys):
     assert (tmp_path / "out" / "speed_accuracy.png").is_file()
 
 
+def test_the_clean_windows_cf_is_drawn_beside_the_windows():
+    rows = [dict(row(f"s{nu}", [nu / 10], damping=float(nu)), capture_factor_clean_total=nu / 100 if nu > 10 else None)
+            for nu in (10, 20, 40)]
+    fig = plot_sweep.plot_cf_vs_damping(rows, lambda wc, shape, nu_max: "no theory")
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    clean = lines["rectangular SPH, clean window"]
+    assert list(clean.get_xdata()) == [20.0, 40.0] and list(clean.get_ydata()) == [0.2, 0.4]
+    assert len(lines["rectangular SPH"].get_xdata()) == 3
+    assert "clean window" not in " ".join(ln.get_label() for ln in plot_sweep.plot_cf_vs_damping(
+        [row("a", [1.0])], lambda *a: "no theory").axes[0].get_lines())
+
+
 def test_a_table_from_before_the_later_columns_reads_with_them_empty(tmp_path):
     old = tmp_path / "old.parquet"
     later = list(plot_sweep.OPTIONAL_COLUMNS)

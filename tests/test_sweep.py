@@ -338,20 +338,31 @@ def test_a_batch_equals_its_tanks_alone(tmp_path, cache, single_layout):
 
 
 def test_power_is_owsc_runs(tmp_path, cache):
-    """With the waves at the flap (the tiny scene's own 2 s run), the sweep's tank at damping 2 (the shared
-    warm-up at the layout's 0.5) absorbs what ``owsc run`` of that case does over the same window: the
-    two differ only in where their time steps land (a sample every 0.02 s, a control step every 0.1 s);
-    +0.19 % when written."""
+    """With the waves at the flap (a 3.59 s run of the tiny scene), the sweep's tank at damping 2 (the shared
+    warm-up at the layout's 0.5) absorbs what ``owsc run`` of that case does over the same window, and over
+    the clean window (one period, 2.79-3.59 s, before the paddle returns the flap's reflection at 3.60 s):
+    the two differ only in where their time steps land (a sample every 0.02 s, a control step every 0.1 s):
+    +1.2 % over the window (2 periods) and +2.3 % over the clean one when written (+0.19 % at 2 s before)."""
+    from solver.bodies.flap_power import window_mean_power
     from solver.cli import main as solver_main
 
-    assert sweep.main(argv(tmp_path / "sweep", cache, "--only", "single_damping-2", "--set", "run.duration_s=2")) == 0
+    duration = ["--set", "run.duration_s=3.59"]
+    assert sweep.main(argv(tmp_path / "sweep", cache, "--only", "single_damping-2", *duration)) == 0
     (row,) = rows(tmp_path / "sweep")
-    assert solver_main(["run", GRID.replace("grid", "single_flap"), "--set", "pto.damping=2", "--device", "cpu",
-                        "--out", str(tmp_path / "run"), "--no-progress"]) == 0
+    assert solver_main(["run", GRID.replace("grid", "single_flap"), "--set", "pto.damping=2", *duration, "--device",
+                        "cpu", "--out", str(tmp_path / "run"), "--no-progress"]) == 0
     run = json.loads((tmp_path / "run" / "summary.json").read_text())
+    record = np.genfromtxt(tmp_path / "run" / "timeseries.csv", delimiter=",", names=True)
+    _, scene = resolve_wave_scene(load_config(GRID.replace("grid", "single_flap"), ["run.duration_s=3.59"]))
+    clean = sweep.clean_window(record["t_s"], scene)
+    assert [row["clean_window_start_s"], row["clean_window_end_s"]] == pytest.approx(clean, abs=1e-9)
+    assert clean == pytest.approx((2.79, 3.59), abs=1e-9)
+    clean_power = window_mean_power(record["t_s"], record["energy_0_j"][:, None], *clean)[0]
+    assert row["power_clean_total_w"] == pytest.approx(clean_power, rel=0.05)
+    assert row["capture_factor_clean_total"] == pytest.approx(row["power_clean_total_w"] / row["incident_energy_flux_w_m"])
     assert [row["window_start_s"], row["window_end_s"]] == pytest.approx(run["power_window_s"], abs=1e-9)
-    assert row["power_0_w"] == pytest.approx(run["mean_power_w"][0], rel=0.01)
-    assert row["capture_factor_total"] == pytest.approx(run["capture_factor"], rel=0.01)
+    assert row["power_0_w"] == pytest.approx(run["mean_power_w"][0], rel=0.02)
+    assert row["capture_factor_total"] == pytest.approx(run["capture_factor"], rel=0.02)
     assert row["angle_amplitude_0_rad"] == pytest.approx(run["theta_amplitude_rad"][0], rel=0.02)
 
 

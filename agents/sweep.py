@@ -193,10 +193,12 @@ def clean_window(t_s, scene) -> tuple[float, float] | None:
     returns to that flap (3 x_first / c_g; owsc_env.warm_start.clean_window_s). Over it the flaps work in
     the incident wave alone, as in an open sea; the table's window, later, holds the re-reflected waves too.
     configs/paper gives 1-2 periods for a single flap and none for two."""
-    t = np.asarray(t_s, float)
-    T, c_g = scene.period_s, scene.group_velocity_m_s
-    start = scene.ramp_s + max(scene.flaps_x_m) / c_g + T
-    end = 3 * min(scene.flaps_x_m) / c_g
+    from owsc_env.warm_start import clean_window_s
+    from solver.flume.analysis import arrival_time_s
+
+    t, T = np.asarray(t_s, float), scene.period_s
+    start = arrival_time_s(scene, max(scene.flaps_x_m), settle_periods=1)
+    end = clean_window_s(scene, 0.0)  # from the paddle's start
     last = t[-1] - math.ceil((t[-1] - end) / T - 1e-9) * T  # the latest period boundary at or before ``end``
     # 5 % of a period of slack at the start: configs/paper's run lengths, rounded to 0.01 s, put a period
     # boundary a few ms before the settling time
@@ -284,6 +286,10 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
         venv, failure = None, str(e)
     wall = checkpoint.wall_time_s() if checkpoint is not None else time.perf_counter() - wall0
     sim = venv.sim if venv is not None else None
+    if sim is not None:  # the batch's samples (s, from w on) and clean window, shared by its tanks
+        ep, scene = scores.episode, venv.tanks.scene
+        t_tank = warmup + ep.t_s
+        clean = clean_window(t_tank, scene)
     rows = []
     for i, c in enumerate(batch):
         f = c.cfg.flaps
@@ -293,8 +299,7 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
                "calibration_factor": calibration.factor if calibration else None,
                "incident_height_measured_m": calibration.measured_height_m if calibration else None}
         if sim is not None:
-            ep, scene = scores.episode, venv.tanks.scene
-            s = measure(warmup + ep.t_s, ep.angle_rad[:, i], ep.energy_j[:, i], ep.damping[:, i], scene)
+            s = measure(t_tank, ep.angle_rad[:, i], ep.energy_j[:, i], ep.damping[:, i], scene)
             power, flux = np.array(s["mean_power_w"]), venv.tanks.flux_w_m
             cause = None
             if ep.diverged[i]:
@@ -307,13 +312,12 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
             row.update({"diverged": not healthy, "divergence": cause,
                         "window_start_s": s["power_window_s"][0], "window_end_s": s["power_window_s"][1],
                         "incident_energy_flux_w_m": flux})
-            t_tank, clean = warmup + ep.t_s, clean_window(warmup + ep.t_s, scene)
             if clean is not None:
                 row.update({"clean_window_start_s": clean[0], "clean_window_end_s": clean[1]})
             if healthy:
                 row.update({"power_total_w": float(power.sum()), "capture_factor_total": float(power.sum() / flux)})
                 if clean is not None:
-                    p_clean = float(window_mean_power(t_tank, np.atleast_2d(ep.energy_j[:, i].T).T, *clean).sum())
+                    p_clean = float(window_mean_power(t_tank, ep.energy_j[:, i], *clean).sum())  # [sample, flap]
                     row.update({"power_clean_total_w": p_clean, "capture_factor_clean_total": p_clean / flux})
                 for k in range(f.count):
                     row.update({f"power_{k}_w": float(power[k]), f"capture_factor_{k}": float(power[k] / flux),

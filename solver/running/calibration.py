@@ -125,7 +125,7 @@ def upstream_key(empty: Config) -> str:
 def sibling_calibration(upstream: str, cache_dir: str | Path | None, tolerance: float) -> dict | None:
     """The stored calibration (its JSON) of a sibling tank that converged to ``tolerance`` or better, or None;
     of several, the one of the first key in sort order."""
-    folder = result_path("x", cache_dir).parent
+    folder = cache_folder(cache_dir)
     for path in sorted(folder.glob("*.json")) if folder.is_dir() else []:
         if path.name.endswith(".runs.json"):
             continue
@@ -133,16 +133,14 @@ def sibling_calibration(upstream: str, cache_dir: str | Path | None, tolerance: 
             stored = json.loads(path.read_text())
         except (OSError, ValueError):
             continue
-        if _stored_upstream_key(stored) == upstream and stored.get("converged") and stored.get("tolerance", 1) <= tolerance:
+        if stored.get("converged") and stored.get("tolerance", 1) <= tolerance and _stored_upstream_key(stored) == upstream:
             return stored
     return None
 
 
 def _stored_upstream_key(stored: dict) -> str | None:
-    """A stored calibration's upstream key; for one written before the key was kept, rebuilt from its empty
-    tank where that tank's key is still its own (made by this code)."""
-    if "upstream_key" in stored:
-        return stored["upstream_key"]
+    """A stored calibration's upstream key, from the empty tank it keeps, where that tank's key is still its
+    own (the calibration was made by this code); else None."""
     from ..config import config_from_dict
 
     try:
@@ -152,9 +150,14 @@ def _stored_upstream_key(stored: dict) -> str | None:
     return upstream_key(empty) if cache_key(empty) == stored.get("key") else None
 
 
+def cache_folder(cache_dir: str | Path | None = None) -> Path:
+    """CACHE/calibration: where the calibrations are kept."""
+    return Path(cache_dir or output.default_cache_dir()) / "calibration"
+
+
 def result_path(key: str, cache_dir: str | Path | None = None) -> Path:
     """Where the calibration of cache key ``key`` is kept (CACHE/calibration/<key>.json)."""
-    return Path(cache_dir or output.default_cache_dir()) / "calibration" / f"{key}.json"
+    return cache_folder(cache_dir) / f"{key}.json"
 
 
 def next_scale(iterations: list[dict], target_m: float) -> float:
@@ -205,8 +208,7 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
     if iterations:
         log(f"calibration: {len(iterations)} earlier run(s) from {runs_path}")
     done = any(abs(it["error"]) <= tolerance for it in iterations)
-    upstream = upstream_key(empty)
-    sibling = None if iterations else sibling_calibration(upstream, cache_dir, tolerance)
+    sibling = None if iterations else sibling_calibration(upstream_key(empty), cache_dir, tolerance)
     scale = next_scale(iterations, target) if iterations else (sibling["factor"] if sibling else 1.0)
     if sibling:
         log(f"calibration: first scale {scale:.4f} from the calibration of a sibling tank ({sibling['key']}: same wave, "
@@ -237,7 +239,6 @@ def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | No
     result = Calibration(factor=best["scale"], target_height_m=target, measured_height_m=best["measured_height_m"],
                          converged=abs(best["error"]) <= tolerance, iterations=iterations, key=key)
     output.write_json(path, {**result.to_dict(), "tolerance": tolerance, "max_iterations": max_iterations,
-                             "format": FORMAT, "device": iterations[-1].get("device"), "upstream_key": upstream,
-                             "empty_tank": empty.to_dict()})
+                             "format": FORMAT, "device": iterations[-1].get("device"), "empty_tank": empty.to_dict()})
     runs_path.unlink(missing_ok=True)
     return result

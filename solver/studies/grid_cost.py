@@ -78,20 +78,19 @@ def tank_work(cfg, cfl: float | None = None) -> tuple[int, float]:
 def calibration_work(cfg, cfl: float | None = None) -> tuple[str, float] | None:
     """(calibration cache key, particles x sound-bound steps of one run of the empty tank) of a case, or
     None where its runs are too short to calibrate."""
+    calibration = _calibration(cfg, cfl)
+    return calibration[:2] if calibration else None
+
+
+def _calibration(cfg, cfl: float | None = None) -> tuple[str, float, str] | None:
+    """calibration_work's pair and the key the case's calibration shares with its sibling tanks
+    (calibration.upstream_key), from one empty tank; None where the runs are too short to calibrate."""
     try:
         empty = empty_tank_config(cfg)
     except ConfigError:
         return None
     particles, steps = tank_work(empty, cfl)
-    return cache_key(empty), particles * steps
-
-
-def calibration_sibling_key(cfg) -> str | None:
-    """The key a case's calibration shares with its sibling tanks (calibration.upstream_key), or None."""
-    try:
-        return upstream_key(empty_tank_config(cfg))
-    except ConfigError:
-        return None
+    return cache_key(empty), particles * steps, upstream_key(empty)
 
 
 def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRATION_RUNS, reference=REFERENCE_CASE,
@@ -115,12 +114,10 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     for key, runs in batches.items():
         cfg = load_config(key[0], list(key[1]) + list(overrides))
         particles, bound_steps = tank_work(cfg, cfl)
-        calibration = calibration_work(cfg, cfl) if calibration_runs else None
-        laid_out.append((runs, particles, step_factor * bound_steps, calibration,
-                         calibration_sibling_key(cfg) if calibration else None))
-    made = {c[0] for runs, _, _, c, _ in laid_out if c is not None and done and any(r.name in done for r in runs)}
+        laid_out.append((runs, particles, step_factor * bound_steps, _calibration(cfg, cfl) if calibration_runs else None))
+    made = {c[0] for runs, _, _, c in laid_out if c is not None and done and any(r.name in done for r in runs)}
     rows, calibrated, siblings = [], set(), set()
-    for runs, particles, steps, calibration, sibling in laid_out:
+    for runs, particles, steps, calibration in laid_out:
         tank_s = particles * steps * per_particle_step
         if calibration is None:
             calibration_s = None if calibration_runs else 0.0
@@ -128,8 +125,8 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             calibration_s = 0.0
         else:
             calibrated.add(calibration[0])
-            n_runs = min(calibration_runs, sibling_calibration_runs) if sibling in siblings else calibration_runs
-            siblings.add(sibling)
+            n_runs = min(calibration_runs, sibling_calibration_runs) if calibration[2] in siblings else calibration_runs
+            siblings.add(calibration[2])
             calibration_s = n_runs * calibration[1] * step_factor * calibration_per_particle_step
         row = {"batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
                "steps_estimated": round(steps), "tank_gpu_s": tank_s, "cases_gpu_s": len(runs) * tank_s,

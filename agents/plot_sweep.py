@@ -122,12 +122,29 @@ def _condition_spacing_panels(rows: list[dict]) -> tuple:
     return fig, [(axes[conds.index(c)][spacings.index(s)], f"{c}, {_spacing(s)}", g) for (c, s), g in groups.items()]
 
 
-def _finish(ax, title: str, ylabel: str, xlabel: str = DAMPING_LABEL) -> None:
+def _finish(ax, title: str, ylabel: str, xlabel: str = DAMPING_LABEL, legend: bool = True) -> None:
     ax.set_title(title, fontsize=9)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=6)
+    if legend:
+        ax.legend(fontsize=6)
+
+
+def _shared_legend(fig, axes, used: int, shapes: list[str], kinds: list[tuple[str, dict]]) -> None:
+    """One legend for the panels (in the first unused panel, else beside them): a colour and marker per
+    shape, then a line style per kind of curve, so that six curves a panel do not hide points under legends."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], ls="-", label=s, **_style(s)) for s in shapes]
+    handles += [Line2D([], [], color="k", label=label, **style) for label, style in kinds]
+    if used < axes.size:
+        spare = axes.flat[used]
+        spare.set_visible(True)
+        spare.axis("off")
+        spare.legend(handles=handles, loc="center", fontsize=8, frameon=False)
+    else:
+        fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)
 
 
 def config_for(wave_condition: str, table: Path) -> Path | None:
@@ -204,7 +221,8 @@ def theory_source(table: Path, notes: list[str]):
 
 
 def plot_cf_vs_damping(single: list[dict], theory):
-    """Figs. 8-10; ``theory`` as theory_source's. A figure, or why there is none."""
+    """Figs. 8-10; ``theory`` as theory_source's. A figure, or why there is none. Every curve keeps its
+    label ("<shape> SPH", "<shape> SPH, clean window", "<shape> linear theory"); one legend serves all panels."""
     if not single:
         return "no single-flap case"
     panels = _by(single, "wave_condition")
@@ -212,6 +230,7 @@ def plot_cf_vs_damping(single: list[dict], theory):
     fig, axes = _subplots(-(-len(panels) // ncols), ncols)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
+    kinds = {"SPH, over the window": {"ls": "-", "marker": "o"}}
     for ax, ((wc,), rows) in zip(axes.flat, panels.items()):
         nu_max, missing = 1.1 * max(r["damping"] for r in rows), []
         for (shape,), g in _by(rows, "shape").items():
@@ -221,14 +240,17 @@ def plot_cf_vs_damping(single: list[dict], theory):
             if clean:  # before the paddle returns the flap's reflection: hollow markers, dotted
                 ax.plot([r["damping"] for r in clean], [r["capture_factor_clean_total"] for r in clean], ":",
                         mfc="none", label=f"{shape} SPH, clean window", **st)
+                kinds["SPH, clean window (before the paddle returns the reflection)"] = {"ls": ":", "marker": "o", "mfc": "none"}
             curve = theory(wc, shape, nu_max)
             if isinstance(curve, str):
                 missing += [curve] if curve not in missing else []
             else:
                 ax.plot(*curve, "--", color=st["color"], lw=1, label=f"{shape} linear theory")
-        for text in missing:
-            ax.plot([], [], " ", label=text)
-        _finish(ax, f"{wc}, single flap", "capture factor (total)")
+                kinds["linear theory (open sea)"] = {"ls": "--", "lw": 1}
+        if missing:
+            ax.text(0.03, 0.03, "\n".join(missing), transform=ax.transAxes, fontsize=7, va="bottom")
+        _finish(ax, f"{wc}, single flap", "capture factor (total)", legend=False)
+    _shared_legend(fig, axes, len(panels), sorted({r["shape"] for r in single}, key=_key), list(kinds.items()))
     return fig
 
 

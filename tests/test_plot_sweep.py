@@ -96,6 +96,11 @@ def test_the_clean_windows_cf_is_drawn_beside_the_windows():
     clean = lines["rectangular SPH, clean window"]
     assert list(clean.get_xdata()) == [20.0, 40.0] and list(clean.get_ydata()) == [0.2, 0.4]
     assert len(lines["rectangular SPH"].get_xdata()) == 3
+    # one legend for all panels (a single panel has no spare one: beside it), none inside a panel
+    assert fig.axes[0].get_legend() is None and len(fig.legends) == 1
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == [
+        "rectangular", "SPH, over the window", "SPH, clean window (before the paddle returns the reflection)"]
+    assert fig.axes[0].texts[0].get_text() == "no theory"
     assert "clean window" not in " ".join(ln.get_label() for ln in plot_sweep.plot_cf_vs_damping(
         [row("a", [1.0])], lambda *a: "no theory").axes[0].get_lines())
 

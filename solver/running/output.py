@@ -184,10 +184,11 @@ def discard_run_dir(path: Path, top: Path | None) -> bool:
 
 
 def write_png(path: Path, fig, dpi: int = 130) -> None:
-    """A matplotlib figure as PNG, written atomically (tight layout)."""
+    """A matplotlib figure as PNG, written atomically (tight layout; the saved box takes in a legend
+    placed outside the panels)."""
     import io
 
     buf = io.BytesIO()
     fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=dpi)
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     write_bytes(Path(path), buf.getvalue())

@@ -27,9 +27,12 @@ largest value over the table's dampings; a case pairs rows of equal shape, wave 
 7. ``optimum_damping_when_deeper``: with water deeper than the flap's top (by more than
    LEVEL_TOLERANCE_M), the capture factor has an optimum damping (section 5, 4): holds where more than
    half of those curves of three dampings or more peak inside the damping range, not at its ends. The
-   fractions for water level with the flap's top (WC3-4) and below it (WC1-2), where the paper's CF
-   falls from the least damping on, are given beside it.
-8. ``flap_one_beats_flap_two``: the flap nearer the paddle absorbs more (section 4.2): holds where
+   fractions for water level with the flap's top (WC3-4) and below it (WC1-2) are given beside it.
+8. ``cf_falls_from_least_damping``: with the water at the flap's top or below it (within LEVEL_TOLERANCE_M
+   or lower: WC1-4), the capture factor falls as the damping rises from the least (section 4.2.2.1, Figs.
+   8-9): holds where more than half of those curves of three dampings or more fall at every step; the
+   counts for water below the flap's top and level with it are given apart.
+9. ``flap_one_beats_flap_two``: the flap nearer the paddle absorbs more (section 4.2): holds where
    power_0 > power_1 in more than half the dual rows.
 
 Depths and the flap's top (``flaps.hinge_height_m + flaps.length_m``) come from each condition's
@@ -188,8 +191,7 @@ def cf_falls_with_depth(rows, scene) -> Verdict:
 
 
 def optimum_damping_when_deeper(rows, scene) -> Verdict:
-    paper = ("With water deeper than the flap there is an optimum PTO damping; with the water at the flap's top "
-             "or below it, CF falls from the least damping on (section 5, 4; Figs. 8-10).")
+    paper = "With water deeper than the flap there is an optimum PTO damping (section 4.2.2.1; Fig. 10)."
     # submergence -> [curves peaking inside the damping range, curves]
     inside = {"submerged": [0, 0], "level": [0, 0], "piercing": [0, 0]}
     for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
@@ -213,6 +215,29 @@ def optimum_damping_when_deeper(rows, scene) -> Verdict:
                    f"with water deeper than the flap, {k} of {n} CF curves peak inside the damping range{other}", counts)
 
 
+def cf_falls_from_least_damping(rows, scene) -> Verdict:
+    paper = ("With the water at the flap's top or below it, CF falls as the PTO damping rises from the least "
+             "(section 4.2.2.1; Figs. 8-9).")
+    falling = {"level": [0, 0], "piercing": [0, 0]}  # submergence -> [curves falling at every step, curves]
+    for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
+        s = scene(key[3])
+        if s is None or len({r["damping"] for r in group}) < 3 or submergence(*s) not in falling:
+            continue
+        cf = [r["capture_factor_total"] for r in sorted(group, key=lambda r: r["damping"])]
+        tally = falling[submergence(*s)]
+        tally[0] += all(b < a for a, b in zip(cf, cf[1:]))
+        tally[1] += 1
+    k, n = (sum(v[i] for v in falling.values()) for i in (0, 1))
+    counts = {f"{name}_{what}": v for name, (k_i, n_i) in falling.items() for what, v in (("falling", k_i), ("curves", n_i))}
+    if not n:
+        return Verdict("cf_falls_from_least_damping", paper, None,
+                       "no curve of three dampings or more with the water at the flap's top or below it", counts)
+    parts = [f"water {'level with' if name == 'level' else 'below'} the flap's top: {k_i} of {n_i}"
+             for name, (k_i, n_i) in falling.items() if n_i]
+    return Verdict("cf_falls_from_least_damping", paper, _most(k, n),
+                   f"{k} of {n} CF curves fall at every step from the least damping ({'; '.join(parts)})", counts)
+
+
 def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
     paper = "Flap I, nearer the wavemaker, absorbs more than flap II (section 4.2)."
     _, dual = _single_and_dual(rows)
@@ -228,7 +253,8 @@ def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
 
 
 CLAIMS = (rectangular_best, single_cf_at_most_half, dual_beats_single, dual_below_two_singles,
-          one_wavelength_worst, cf_falls_with_depth, optimum_damping_when_deeper, flap_one_beats_flap_two)
+          one_wavelength_worst, cf_falls_with_depth, optimum_damping_when_deeper, cf_falls_from_least_damping,
+          flap_one_beats_flap_two)
 
 
 def scene_source(table: Path):

@@ -36,9 +36,10 @@ def grid(power, shapes=("rectangular", "diamond"), wcs=("wc1", "wc5"), dampings=
 
 def paper_like(shape, wc, nu, spacing):
     """Every claim true: rectangular best, CF <= 0.5 (flux 2 W/m), dual above one flap but below two,
-    1 L worst, less power in deeper water, a peak in damping only where the flap is submerged, flap I ahead."""
+    1 L worst, less power in deeper water, a peak in damping only where the flap is submerged (falling from the
+    least damping where it pierces the surface), flap I ahead."""
     p = (0.8 if shape == "rectangular" else 0.6) * (1.0 if wc == "wc1" else 0.7)
-    p *= (1 - (nu - 40.0) ** 2 / 1e4) if wc == "wc5" else nu / 100
+    p *= (1 - (nu - 40.0) ** 2 / 1e4) if wc == "wc5" else 1.1 - nu / 100
     if spacing is None:
         return [p]
     gain = 1.2 if spacing == 1.0 else 1.6
@@ -47,7 +48,8 @@ def paper_like(shape, wc, nu, spacing):
 
 def contrary(shape, wc, nu, spacing):
     """Every claim false: diamond best, CF above 0.5, dual below one flap or above two, 1 L best, more power
-    in deeper water, no peak inside the dampings where the flap is submerged, flap II ahead."""
+    in deeper water, no peak inside the dampings where the flap is submerged (and CF rising with the damping where
+    it pierces the surface), flap II ahead."""
     p = (1.2 if shape == "diamond" else 1.1) * (1.0 if wc == "wc1" else 1.3) * nu / 100
     if spacing is None:
         return [p]
@@ -70,7 +72,8 @@ def test_claims_without_their_rows_are_not_testable():
     v = {x.claim: x for x in conclusions.verdicts(single_only, scene)}
     untestable = {c for c, x in v.items() if x.holds is None}
     assert untestable == {"rectangular_best", "dual_beats_single", "dual_below_two_singles", "one_wavelength_worst",
-                          "cf_falls_with_depth", "optimum_damping_when_deeper", "flap_one_beats_flap_two"}
+                          "cf_falls_with_depth", "optimum_damping_when_deeper", "cf_falls_from_least_damping",
+                          "flap_one_beats_flap_two"}
     assert v["single_cf_at_most_half"].holds is True
     assert "no single-flap rows" in conclusions.single_cf_at_most_half([], scene).evidence
 
@@ -101,6 +104,21 @@ def test_water_a_few_mm_over_the_flaps_top_is_level_with_it_not_deeper():
     both = peaked + grid(paper_like, shapes=("rectangular",), wcs=("wc5",))
     v = conclusions.optimum_damping_when_deeper(both, scene)
     assert v.holds is True and v.counts["level_curves"] == 4 and v.counts["submerged_curves"] == 4
+
+
+def test_the_fall_from_the_least_damping_is_counted_apart_for_level_and_piercing_water():
+    """WC1-2 (below the flap's top) and WC3-4 (level with it) are the paper's Figs. 8 and 9: a curve that
+    peaks inside the dampings, or falls but not at every step, does not fall from the least damping."""
+    falls = grid(paper_like, shapes=("rectangular",), wcs=("wc1",))
+    peaked = [dict(r, capture_factor_total=1 - (r["damping"] - 40.0) ** 2 / 1e4) for r in
+              grid(paper_like, shapes=("rectangular", "diamond"), wcs=("wc4",))]
+    v = conclusions.cf_falls_from_least_damping(falls + peaked, scene)
+    assert v.holds is False and (v.counts["piercing_falling"], v.counts["piercing_curves"]) == (4, 4)
+    assert (v.counts["level_falling"], v.counts["level_curves"]) == (0, 8)
+    assert "4 of 12 CF curves fall" in v.evidence and "level with the flap's top: 0 of 8" in v.evidence
+    flat = [dict(r, capture_factor_total=0.3) for r in falls]  # equal CFs do not fall
+    assert conclusions.cf_falls_from_least_damping(flat, scene).holds is False
+    assert conclusions.cf_falls_from_least_damping(grid(paper_like, wcs=("wc5",)), scene).holds is None
 
 
 def test_the_command_writes_the_table_of_verdicts(tmp_path, capsys):

@@ -190,24 +190,35 @@ def cf_falls_with_depth(rows, scene) -> Verdict:
                    f"layout-shape curves{note}", {"curves": curves, "falling": falls})
 
 
+WATER_AGAINST_TOP = {"level": "level with", "piercing": "below"}  # submergence -> words before "the flap's top"
+
+
+def _damping_curves(rows, scene):
+    """(submergence, rows by rising damping) of each layout-spacing-shape-condition CF curve of three
+    dampings or more whose condition's config is found."""
+    for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
+        s = scene(key[3])
+        if s is not None and len({r["damping"] for r in group}) >= 3:
+            yield submergence(*s), group  # _by keeps each group in rising damping
+
+
+def _tally_counts(tallies: dict, hit: str) -> dict:
+    """{submergence: [hits, curves]} as flat counts: <submergence>_<hit> and <submergence>_curves."""
+    return {f"{name}_{what}": v for name, (k, n) in tallies.items() for what, v in ((hit, k), ("curves", n))}
+
+
 def optimum_damping_when_deeper(rows, scene) -> Verdict:
     paper = "With water deeper than the flap there is an optimum PTO damping (section 4.2.2.1; Fig. 10)."
     # submergence -> [curves peaking inside the damping range, curves]
     inside = {"submerged": [0, 0], "level": [0, 0], "piercing": [0, 0]}
-    for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
-        s = scene(key[3])
-        dampings = sorted({r["damping"] for r in group})
-        if s is None or len(dampings) < 3:
-            continue
-        peak = max(group, key=lambda r: r["capture_factor_total"])["damping"]
-        tally = inside[submergence(*s)]
-        tally[0] += dampings[0] < peak < dampings[-1]
-        tally[1] += 1
+    for water, curve in _damping_curves(rows, scene):
+        peak = max(curve, key=lambda r: r["capture_factor_total"])["damping"]
+        inside[water][0] += curve[0]["damping"] < peak < curve[-1]["damping"]
+        inside[water][1] += 1
     (k, n) = inside["submerged"]
-    others = [(k_o, n_o, name) for name, (k_o, n_o) in inside.items() if name != "submerged" and n_o]
-    other = "".join(f"; water {'level with' if name == 'level' else 'below'} the flap's top: {k_o} of {n_o} peak inside"
-                    for k_o, n_o, name in others)
-    counts = {f"{name}_{what}": v for name, (k_i, n_i) in inside.items() for what, v in (("inside", k_i), ("curves", n_i))}
+    other = "".join(f"; water {WATER_AGAINST_TOP[name]} the flap's top: {k_o} of {n_o} peak inside"
+                    for name, (k_o, n_o) in inside.items() if name != "submerged" and n_o)
+    counts = _tally_counts(inside, "inside")
     if not n:
         return Verdict("optimum_damping_when_deeper", paper, None,
                        f"no curve of three dampings or more with water deeper than the flap{other}", counts)
@@ -219,21 +230,17 @@ def cf_falls_from_least_damping(rows, scene) -> Verdict:
     paper = ("With the water at the flap's top or below it, CF falls as the PTO damping rises from the least "
              "(section 4.2.2.1; Figs. 8-9).")
     falling = {"level": [0, 0], "piercing": [0, 0]}  # submergence -> [curves falling at every step, curves]
-    for key, group in _by(rows, "flaps", "spacing_wavelengths", "shape", "wave_condition").items():
-        s = scene(key[3])
-        if s is None or len({r["damping"] for r in group}) < 3 or submergence(*s) not in falling:
-            continue
-        cf = [r["capture_factor_total"] for r in sorted(group, key=lambda r: r["damping"])]
-        tally = falling[submergence(*s)]
-        tally[0] += all(b < a for a, b in zip(cf, cf[1:]))
-        tally[1] += 1
+    for water, curve in _damping_curves(rows, scene):
+        if water in falling:
+            cf = [r["capture_factor_total"] for r in curve]
+            falling[water][0] += all(b < a for a, b in zip(cf, cf[1:]))
+            falling[water][1] += 1
     k, n = (sum(v[i] for v in falling.values()) for i in (0, 1))
-    counts = {f"{name}_{what}": v for name, (k_i, n_i) in falling.items() for what, v in (("falling", k_i), ("curves", n_i))}
+    counts = _tally_counts(falling, "falling")
     if not n:
         return Verdict("cf_falls_from_least_damping", paper, None,
                        "no curve of three dampings or more with the water at the flap's top or below it", counts)
-    parts = [f"water {'level with' if name == 'level' else 'below'} the flap's top: {k_i} of {n_i}"
-             for name, (k_i, n_i) in falling.items() if n_i]
+    parts = [f"water {WATER_AGAINST_TOP[name]} the flap's top: {k_i} of {n_i}" for name, (k_i, n_i) in falling.items() if n_i]
     return Verdict("cf_falls_from_least_damping", paper, _most(k, n),
                    f"{k} of {n} CF curves fall at every step from the least damping ({'; '.join(parts)})", counts)
 

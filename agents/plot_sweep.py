@@ -220,6 +220,15 @@ def theory_source(table: Path, notes: list[str]):
     return theory
 
 
+# The CF figure's kinds of curve: (legend entry, line style); a shape's colour and marker go on top
+# (theory's curve keeps only the colour). One definition for the curves and the shared legend.
+CF_CURVES = {
+    "window": ("SPH, over the window", {"ls": "-"}),
+    "clean": ("SPH, clean window (before the paddle returns the reflection)", {"ls": ":", "mfc": "none"}),
+    "theory": ("linear theory (open sea)", {"ls": "--", "lw": 1}),
+}
+
+
 def plot_cf_vs_damping(single: list[dict], theory):
     """Figs. 8-10; ``theory`` as theory_source's. A figure, or why there is none. Every curve keeps its
     label ("<shape> SPH", "<shape> SPH, clean window", "<shape> linear theory"); one legend serves all panels."""
@@ -230,27 +239,30 @@ def plot_cf_vs_damping(single: list[dict], theory):
     fig, axes = _subplots(-(-len(panels) // ncols), ncols)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
-    kinds = {"SPH, over the window": {"ls": "-", "marker": "o"}}
+    drawn = {"window"}  # the kinds of curve drawn, for the legend
     for ax, ((wc,), rows) in zip(axes.flat, panels.items()):
         nu_max, missing = 1.1 * max(r["damping"] for r in rows), []
         for (shape,), g in _by(rows, "shape").items():
             st = _style(shape)
-            ax.plot([r["damping"] for r in g], [r["capture_factor_total"] for r in g], "-", label=f"{shape} SPH", **st)
+            ax.plot([r["damping"] for r in g], [r["capture_factor_total"] for r in g], label=f"{shape} SPH",
+                    **CF_CURVES["window"][1], **st)
             clean = [r for r in g if r.get("capture_factor_clean_total") is not None]
             if clean:  # before the paddle returns the flap's reflection: hollow markers, dotted
-                ax.plot([r["damping"] for r in clean], [r["capture_factor_clean_total"] for r in clean], ":",
-                        mfc="none", label=f"{shape} SPH, clean window", **st)
-                kinds["SPH, clean window (before the paddle returns the reflection)"] = {"ls": ":", "marker": "o", "mfc": "none"}
+                ax.plot([r["damping"] for r in clean], [r["capture_factor_clean_total"] for r in clean],
+                        label=f"{shape} SPH, clean window", **CF_CURVES["clean"][1], **st)
+                drawn.add("clean")
             curve = theory(wc, shape, nu_max)
             if isinstance(curve, str):
                 missing += [curve] if curve not in missing else []
             else:
-                ax.plot(*curve, "--", color=st["color"], lw=1, label=f"{shape} linear theory")
-                kinds["linear theory (open sea)"] = {"ls": "--", "lw": 1}
+                ax.plot(*curve, color=st["color"], label=f"{shape} linear theory", **CF_CURVES["theory"][1])
+                drawn.add("theory")
         if missing:
             ax.text(0.03, 0.03, "\n".join(missing), transform=ax.transAxes, fontsize=7, va="bottom")
         _finish(ax, f"{wc}, single flap", "capture factor (total)", legend=False)
-    _shared_legend(fig, axes, len(panels), sorted({r["shape"] for r in single}, key=_key), list(kinds.items()))
+    kinds = [(label, dict(style, marker=None if kind == "theory" else "o"))
+             for kind, (label, style) in CF_CURVES.items() if kind in drawn]
+    _shared_legend(fig, axes, len(panels), sorted({r["shape"] for r in single}, key=_key), kinds)
     return fig
 
 

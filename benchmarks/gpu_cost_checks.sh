@@ -18,9 +18,9 @@
 #      which needs no gradient (--set sph.density_diffusion=fourtakas: 17 % less time at +0.6 % on the WC4 flap
 #      at nu = 20, session 32). The gradient pass is 18 % of a batch's step (RESULTS, "Where a grid batch's
 #      time goes"), what the grid would need to come within 4 GPU-hours. WC4's and WC2's rectangular layouts
-#      at the grid's own paddle scales (GRID_SCALE_WC4, GRID_SCALE_WC2: results/grid_hdp15's
-#      calibration_factor), so that each row compares with the grid's row of the same case and only the
-#      scheme differs; about 4 minutes each.
+#      at the grid's own paddle scales (read from results/grid_hdp15/results.parquet's calibration_factor),
+#      so that each row compares with the grid's row of the same case and only the scheme differs; about 4
+#      minutes each.
 # Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|all]   (default all: 1-3, about
 # 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), sweep_sound5.tgz
@@ -28,8 +28,6 @@
 set -uo pipefail
 part=${1:-all}
 case $part in maps|sweep|sound|gradient|fourtakas|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|all]" >&2; exit 2;; esac
-GRID_SCALE_WC4=1.0225974574750927  # results/grid_hdp15: calibration_factor of WC4's and WC2's single layouts
-GRID_SCALE_WC2=1.0457736116510072
 export PYTHONUNBUFFERED=1
 work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
@@ -64,9 +62,12 @@ fi
 if [ "$part" = gradient ] || [ "$part" = fourtakas ]; then
   case $part in gradient) scheme=sph.density_gradient=in_force_pass;; fourtakas) scheme=sph.density_diffusion=fourtakas;; esac
   for wc in 4 2; do
-    scale_var=GRID_SCALE_WC$wc
-    bash benchmarks/gpu_sweep_layout.sh "$work/${part}_wc$wc" "single_wc-${wc}_shape-rectangular_*" \
-      --set "$scheme" --set "waves.generation_height_scale=${!scale_var}" 2>&1 | quiet; keep
+    layout="single_wc-${wc}_shape-rectangular_*"
+    scale=$(python3 -c "import fnmatch, pyarrow.parquet as pq; t = pq.read_table('benchmarks/results/grid_hdp15/results.parquet')
+print(repr(next(r['calibration_factor'] for r in t.to_pylist() if fnmatch.fnmatch(r['case'], '$layout'))))") || \
+      { echo "no calibrated row of $layout in results/grid_hdp15" >&2; [ "$status" -ne 0 ] || status=2; continue; }
+    bash benchmarks/gpu_sweep_layout.sh "$work/${part}_wc$wc" "$layout" \
+      --set "$scheme" --set "waves.generation_height_scale=$scale" 2>&1 | quiet; keep
   done
   pack "sweep_$part.tgz" "${part}_wc4" "${part}_wc2"
 fi

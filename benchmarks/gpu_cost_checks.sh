@@ -21,13 +21,16 @@
 #      at the grid's own paddle scales (read from results/grid_hdp15/results.parquet's calibration_factor),
 #      so that each row compares with the grid's row of the same case and only the scheme differs; about 4
 #      minutes each.
-# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|all]   (default all: 1-3, about
+#   6. (scene, not in all) The scene's lengths in wavelengths on the same WC4 flap as 1 (issue 22's map): the paddle
+#      1.5 L and 1 L from the flap (against 2), the damping zone 0.5 L after it (against 1), the zone 1 L and 0.75 L
+#      long (against 1.5), with the baseline again for this machine's wall times; about 4 minutes.
+# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|scene|all]   (default all: 1-3, about
 # 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), sweep_sound5.tgz
-# (sound), sweep_gradient.tgz, sweep_fourtakas.tgz, log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
+# (sound), sweep_gradient.tgz, sweep_fourtakas.tgz, knob_map_scene.tgz (scene), log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
 set -uo pipefail
 part=${1:-all}
-case $part in maps|sweep|sound|gradient|fourtakas|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|all]" >&2; exit 2;; esac
+case $part in maps|sweep|sound|gradient|fourtakas|scene|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|scene|all]" >&2; exit 2;; esac
 export PYTHONUNBUFFERED=1
 work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
@@ -45,6 +48,11 @@ if [ "$part" = maps ] || [ "$part" = all ]; then
     --set sph.cfl=0.4 --only baseline hdp-12.5 sound-5 2>&1 | quiet; keep
   pack knob_map.tgz km
   pack knob_map_cfl0.4.tgz km_cfl0.4
+fi
+if [ "$part" = scene ]; then
+  python3 benchmarks/knob_map.py --case flap --hdp 15 --device cuda --out "$work/km_scene" --set paddle.hinge_seal=true \
+    --only baseline paddle-to-flap-1.5L paddle-to-flap-1L flap-to-damping-0.5L damping-1L damping-0.75L 2>&1 | quiet; keep
+  pack knob_map_scene.tgz km_scene
 fi
 if [ "$part" = sweep ] || [ "$part" = all ]; then
   layout='single_wc-4_shape-rectangular_*'  # each run: OUTDIR/sweep (table) and OUTDIR/cache (calibration)

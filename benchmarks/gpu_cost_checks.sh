@@ -21,16 +21,18 @@
 #      at the grid's own paddle scales (read from results/grid_hdp15/results.parquet's calibration_factor),
 #      so that each row compares with the grid's row of the same case and only the scheme differs; about 4
 #      minutes each.
+#      WCS="4 2" (the default) picks the conditions. (schemes, not in all) The grid's own scheme, then both, on WC4's
+#      layout (WCS="4" default) in one call: wall times from one card where the card is not the grid's H100 (7 minutes).
 #   6. (scene, not in all) The scene's lengths in wavelengths on the same WC4 flap as 1 (issue 22's map): the paddle
 #      1.5 L and 1 L from the flap (against 2), the damping zone 0.5 L after it (against 1), the zone 1 L and 0.75 L
 #      long (against 1.5), with the baseline again for this machine's wall times; about 4 minutes.
-# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|scene|all]   (default all: 1-3, about
+# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|schemes|scene|all]   (default all: 1-3, about
 # 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), sweep_sound5.tgz
-# (sound), sweep_gradient.tgz, sweep_fourtakas.tgz, knob_map_scene.tgz (scene), log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
+# (sound), sweep_gradient.tgz, sweep_fourtakas.tgz, sweep_schemes.tgz, knob_map_scene.tgz (scene), log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
 set -uo pipefail
 part=${1:-all}
-case $part in maps|sweep|sound|gradient|fourtakas|scene|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|scene|all]" >&2; exit 2;; esac
+case $part in maps|sweep|sound|gradient|fourtakas|schemes|scene|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|schemes|scene|all]" >&2; exit 2;; esac
 export PYTHONUNBUFFERED=1
 work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
@@ -67,17 +69,25 @@ if [ "$part" = sound ]; then
   done
   pack sweep_sound5.tgz sound5_wc4 sound5_wc2
 fi
-if [ "$part" = gradient ] || [ "$part" = fourtakas ]; then
-  case $part in gradient) scheme=sph.density_gradient=in_force_pass;; fourtakas) scheme=sph.density_diffusion=fourtakas;; esac
-  for wc in 4 2; do
-    layout="single_wc-${wc}_shape-rectangular_*"
-    scale=$(python3 -c "import fnmatch, pyarrow.parquet as pq; t = pq.read_table('benchmarks/results/grid_hdp15/results.parquet')
+# One scheme over one condition's rectangular layout at the grid's own paddle scale (5 above; "grid" is the grid's
+# own scheme, for wall times from the same card as the others: needed on any card but the grid's H100).
+scheme_layout() {
+  local name=$1 wc=$2 layout="single_wc-${2}_shape-rectangular_*" scheme=() scale
+  case $name in gradient) scheme=(--set sph.density_gradient=in_force_pass);;
+    fourtakas) scheme=(--set sph.density_diffusion=fourtakas);; grid) ;; esac
+  scale=$(python3 -c "import fnmatch, pyarrow.parquet as pq; t = pq.read_table('benchmarks/results/grid_hdp15/results.parquet')
 print(repr(next(r['calibration_factor'] for r in t.to_pylist() if fnmatch.fnmatch(r['case'], '$layout'))))") || \
-      { echo "no calibrated row of $layout in results/grid_hdp15" >&2; [ "$status" -ne 0 ] || status=2; continue; }
-    bash benchmarks/gpu_sweep_layout.sh "$work/${part}_wc$wc" "$layout" \
-      --set "$scheme" --set "waves.generation_height_scale=$scale" 2>&1 | quiet; keep
-  done
-  pack "sweep_$part.tgz" "${part}_wc4" "${part}_wc2"
+    { echo "no calibrated row of $layout in results/grid_hdp15" >&2; [ "$status" -ne 0 ] || status=2; return; }
+  bash benchmarks/gpu_sweep_layout.sh "$work/${name}_wc$wc" "$layout" \
+    "${scheme[@]}" --set "waves.generation_height_scale=$scale" 2>&1 | quiet; keep
+}
+if [ "$part" = gradient ] || [ "$part" = fourtakas ]; then
+  for wc in ${WCS:-4 2}; do scheme_layout "$part" "$wc"; done
+  pack "sweep_$part.tgz" $(cd "$work" && ls -d "${part}"_wc*)
+fi
+if [ "$part" = schemes ]; then  # the grid's scheme and both one-pass-fewer schemes in one call, one condition each
+  for wc in ${WCS:-4}; do for name in grid gradient fourtakas; do scheme_layout "$name" "$wc"; done; done
+  pack sweep_schemes.tgz $(cd "$work" && ls -d grid_wc* gradient_wc* fourtakas_wc*)
 fi
 ls -la "$OUT"
 echo "exit $status (the first failing step's; the sweep exits 1 where a case diverged)"

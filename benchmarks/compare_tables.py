@@ -1,10 +1,10 @@
 """Two sweep tables case by case: the same cases run with two schemes, or on two cards.
 
-    python benchmarks/compare_tables.py BASE.parquet OTHER.parquet [--only PATTERN ...]
+    python benchmarks/compare_tables.py BASE.parquet OTHER.parquet [--only PATTERN ...]   (or .csv)
 
 For every case in both tables (or those matching a pattern): total power of each and OTHER's error
-against BASE in %, the clean window's power likewise (where both tables have it; older tables do not), the angle amplitude's error, excluded particles,
-divergence, and the GPU seconds a tank with their ratio. Ends with the largest power error, the mean
+against BASE in %, the clean window's power likewise (where both tables have it; older tables do not),
+the angle amplitude's error, excluded particles, divergence, and the GPU seconds a tank with their ratio. Ends with the largest power error, the mean
 time ratio and whether every row's powers are bit for bit the same (the angle amplitude is fitted on the
 host and may differ in its last digit between machines). Prints a Markdown table.
 """
@@ -14,8 +14,9 @@ from __future__ import annotations
 import argparse
 import fnmatch
 import sys
+from pathlib import Path
 
-import pyarrow.parquet as pq
+from agents.plot_sweep import read_table
 
 
 def pct(a, b):
@@ -45,11 +46,11 @@ def compare(base: list[dict], other: list[dict]) -> tuple[list[str], dict]:
         errors.append(err)
         ratio = o["wall_time_per_tank_s"] / b["wall_time_per_tank_s"]
         ratios.append(ratio)
-        identical &= all(b.get(k) == o.get(k) for k in ("power_total_w", "power_0_w", "power_1_w"))
+        identical &= all(b[k] == o[k] for k in ("power_total_w", "power_0_w", "power_1_w"))
         lines.append(f"| {o['case']} | {b['power_total_w']:.3f} | {o['power_total_w']:.3f} | {err:+.2f} % | "
-                     f"{fmt(pct(b.get('power_clean_total_w'), o.get('power_clean_total_w')), '+.2f')} % | "
+                     f"{fmt(pct(b['power_clean_total_w'], o['power_clean_total_w']), '+.2f')} % | "
                      f"{fmt(pct(b['angle_amplitude_0_rad'], o['angle_amplitude_0_rad']), '+.2f')} % | "
-                     f"{b.get('excluded_particles') or 0} / {o.get('excluded_particles') or 0} | "
+                     f"{b['excluded_particles'] or 0} / {o['excluded_particles'] or 0} | "
                      f"{b['wall_time_per_tank_s']:.1f} / {o['wall_time_per_tank_s']:.1f}, {ratio:.3f} |")
     summary = {"cases": len(lines) - 2, "max_abs_error_pct": max(map(abs, errors), default=None),
                "mean_time_ratio": sum(ratios) / len(ratios) if ratios else None, "identical": identical and bool(errors)}
@@ -62,9 +63,13 @@ def main(argv=None) -> int:
     ap.add_argument("other")
     ap.add_argument("--only", action="append", default=[], metavar="PATTERN", help="cases matching (fnmatch)")
     a = ap.parse_args(argv)
-    rows = [pq.read_table(p).to_pylist() for p in (a.base, a.other)]
-    if a.only:
-        rows = [[r for r in t if any(fnmatch.fnmatch(r["case"], p) for p in a.only)] for t in rows]
+    try:
+        rows = [read_table(Path(p)) for p in (a.base, a.other)]  # older tables' missing columns come as None
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    if a.only:  # matched as owsc sweep --only matches
+        rows = [[r for r in t if any(fnmatch.fnmatchcase(r["case"], p) for p in a.only)] for t in rows]
     lines, s = compare(*rows)
     if s["cases"] == 0:
         print("no case is in both tables", file=sys.stderr)

@@ -8,13 +8,16 @@ import pytest
 pa = pytest.importorskip("pyarrow")
 import pyarrow.parquet as pq  # noqa: E402
 
+from agents.sweep import schema  # noqa: E402
+
 _spec = importlib.util.spec_from_file_location("compare_tables", Path(__file__).parents[1] / "benchmarks/compare_tables.py")
 compare_tables = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(compare_tables)
 
 
 def _row(case, power, seconds, diverged=False):
-    return {"case": case, "power_total_w": power, "power_0_w": power, "power_1_w": None, "angle_amplitude_0_rad": 0.4,
+    """A sweep-table row (every column of the schema) with the columns the comparison reads set."""
+    return {**dict.fromkeys(schema(1).names), "case": case, "power_total_w": power, "power_0_w": power, "power_1_w": None, "angle_amplitude_0_rad": 0.4,
             "power_clean_total_w": None, "excluded_particles": None, "wall_time_per_tank_s": seconds,
             "diverged": diverged, "divergence": "density band" if diverged else None}
 

@@ -131,6 +131,7 @@ def plot(out: Path, rows: list[dict], case: str) -> None:
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        import matplotlib.ticker
     except ImportError:
         print("matplotlib is not installed: results.csv written, no figure")
         return
@@ -148,7 +149,11 @@ def plot(out: Path, rows: list[dict], case: str) -> None:
         ax.annotate(f"{r['variant']}: {r['failure'] or 'diverged'}"[:40], (r["wall_time_s"], top), textcoords="offset points",
                     xytext=(3, -8), fontsize=6, color="tab:red")
     ax.axhline(2.0, color="grey", ls="--", lw=1)
-    ax.set_xscale("log")
+    walls = [r["wall_time_s"] for r in rows if r["wall_time_s"]]
+    if walls and max(walls) > 3 * min(walls):  # a log axis only where the times span one; plain numbers on its ticks
+        ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel({"flap": "|P_e error| (%)", "standing-wave": "|period error| against linear theory (%)"}.get(
         case, "|surge-front error| against Martin & Moyce (%)"))

@@ -4,9 +4,10 @@
 
 For every case in both tables (or those matching a pattern): total power of each and OTHER's error
 against BASE in %, the clean window's power likewise (where both tables have it; older tables do not),
-the angle amplitude's error, excluded particles, divergence, and the GPU seconds a tank with their ratio. Ends with the largest power error, the mean
-time ratio and whether every row's powers are bit for bit the same (the angle amplitude is fitted on the
-host and may differ in its last digit between machines). Prints a Markdown table.
+the angle amplitude's error, excluded particles, divergence, and the GPU seconds a tank with their ratio.
+Ends with the largest power error, the mean time ratio and whether every row's powers are bit for bit the
+same (the angle amplitude is fitted on the host and may differ in its last digit between machines). Prints
+a Markdown table.
 """
 
 from __future__ import annotations

@@ -17,9 +17,9 @@ _spec.loader.exec_module(compare_tables)
 
 def _row(case, power, seconds, diverged=False):
     """A sweep-table row (every column of the schema) with the columns the comparison reads set."""
-    return {**dict.fromkeys(schema(1).names), "case": case, "power_total_w": power, "power_0_w": power, "power_1_w": None, "angle_amplitude_0_rad": 0.4,
-            "power_clean_total_w": None, "excluded_particles": None, "wall_time_per_tank_s": seconds,
-            "diverged": diverged, "divergence": "density band" if diverged else None}
+    return {**dict.fromkeys(schema(1).names), "case": case, "power_total_w": power, "power_0_w": power,
+            "power_1_w": None, "angle_amplitude_0_rad": 0.4, "power_clean_total_w": None, "excluded_particles": None,
+            "wall_time_per_tank_s": seconds, "diverged": diverged, "divergence": "density band" if diverged else None}
 
 
 def test_errors_and_time_ratio_against_the_base():

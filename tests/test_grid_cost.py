@@ -88,6 +88,20 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     assert "1 of the 2 done diverged (owsc sweep --retry-diverged runs them again): single_damping-2_shape-diamond" in out
 
 
+def test_a_table_from_two_cards_gets_a_ratio_for_each(tmp_path, capsys):
+    """A grid run in pieces on two kinds of card: the measured / projected ratio is given card by card."""
+    table = tmp_path / "results.csv"  # the tiny grid's two single cases, one on each card, 3 and 1 s a tank
+    table.write_text('"case","wall_time_per_tank_s","device","diverged"\n'
+                     '"single_damping-0.5","3.0","card A",false\n"single_damping-2","1.0","card B",false\n')
+    assert sorted(grid_cost.table_times(table)) == ["single_damping-0.5", "single_damping-2"]
+    rows = grid_cost.project(TINY_GRID, calibration_runs=0)
+    tank_s = rows[0]["tank_gpu_s"]
+    assert grid_cost.main([TINY_GRID, "--table", str(table)]) == 0
+    out = capsys.readouterr().out
+    assert f"on card A: 1 cases, 0.00 GPU-hours measured, 0.00 projected: measured / projected = {3.0 / tank_s:.3f}" in out
+    assert f"on card B: 1 cases, 0.00 GPU-hours measured, 0.00 projected: measured / projected = {1.0 / tank_s:.3f}" in out
+
+
 @pytest.mark.parametrize("args, field", [(["--cfl", "0"], "--cfl"), (["--cfl", "nan"], "--cfl"),
                                          (["--calibration-runs", "-1"], "--calibration-runs"),
                                          (["--set", "sph.bogus=1"], "'sph.bogus': unknown key"),

@@ -27,7 +27,8 @@ smaller ones miss.
 ``--table`` reads an ``owsc sweep`` table of the grid: its cases are done, their measured GPU seconds
 (``wall_time_per_tank_s``, calibrations not included) set beside this projection of the same cases, and the
 rest is projected as left, in projected hours and at the measured over projected ratio: where a grid run in
-pieces stands.
+pieces stands. Where the table's cases ran on more than one card (its ``device`` column), the ratio is also
+given card by card.
 """
 
 from __future__ import annotations
@@ -157,6 +158,14 @@ def table_times(path) -> dict[str, float]:
             if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
 
+def table_devices(path) -> dict[str, str]:
+    """Case name -> ``device`` of an ``owsc sweep`` table (empty where the table has no ``device`` column)."""
+    table = _read_sweep_table(path)
+    if "device" not in table.column_names:
+        return {}
+    return {r["case"]: r["device"] for r in table.select(["case", "device"]).to_pylist() if r["device"]}
+
+
 def table_diverged(path) -> list[str]:
     """The cases whose rows in an ``owsc sweep`` table diverged (none where the table has no ``diverged`` column)."""
     table = _read_sweep_table(path)
@@ -223,6 +232,14 @@ def main(argv=None) -> int:
               f"left: {n - n_done} cases, {left:.2f} GPU-hours projected"
               + (f", {left * ratio:.2f} at the measured ratio" if math.isfinite(ratio) else "")
               + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
+        devices = table_devices(a.table)
+        if len(set(devices.values())) > 1:  # one ratio over several cards would mix their speeds
+            for device in sorted(set(devices.values())):
+                on_card = {n: t for n, t in done.items() if devices.get(n) == device}
+                card = project(a.grid, a.cfl, 0, overrides=a.overrides, done=on_card)
+                m, p = sum(r["done_gpu_s"] for r in card), sum(r["done_projected_gpu_s"] for r in card)
+                print(f"  on {device}: {sum(r['cases_done'] for r in card)} cases, {m / 3600:.2f} GPU-hours measured, "
+                      f"{p / 3600:.2f} projected: measured / projected = {m / p if p > 0 else float('nan'):.3f}")
         diverged = table_diverged(a.table)
         if diverged:
             print(f"{len(diverged)} of the {n_done} done diverged (owsc sweep --retry-diverged runs them again): "

@@ -94,6 +94,14 @@ def _calibration(cfg, cfl: float | None = None) -> tuple[str, float, str] | None
     return cache_key(empty), particles * steps, upstream_key(empty)
 
 
+def grid_batches(grid: str) -> OrderedDict[tuple, list[GridRun]]:
+    """The grid's cases grouped as ``owsc sweep`` batches them (batch_key), in the grid's order: ``project``'s rows."""
+    batches: OrderedDict[tuple, list[GridRun]] = OrderedDict()
+    for run in expand_grid(grid):
+        batches.setdefault(batch_key(run), []).append(run)
+    return batches
+
+
 def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRATION_RUNS, reference=REFERENCE_CASE,
             reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
             reference_tank_s: float = REFERENCE_TANK_S,
@@ -108,9 +116,7 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
     per_particle_step = reference_tank_s / (reference_particles * reference_steps)
     calibration_per_particle_step = reference_calibration_run_s / (reference_particles * reference_steps)
-    batches: OrderedDict[tuple, list[GridRun]] = OrderedDict()
-    for run in expand_grid(grid):
-        batches.setdefault(batch_key(run), []).append(run)
+    batches = grid_batches(grid)
     laid_out = []  # per batch: its runs, particles, steps, calibration (key, work) or None
     for key, runs in batches.items():
         cfg = load_config(key[0], list(key[1]) + list(overrides))
@@ -234,11 +240,11 @@ def main(argv=None) -> int:
               + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
         devices = table_devices(a.table)
         if len(set(devices.values())) > 1:  # one ratio over several cards would mix their speeds
+            tank_s = {run.name: row["tank_gpu_s"] for row, runs in zip(rows, grid_batches(a.grid).values()) for run in runs}
             for device in sorted(set(devices.values())):
-                on_card = {n: t for n, t in done.items() if devices.get(n) == device}
-                card = project(a.grid, a.cfl, 0, overrides=a.overrides, done=on_card)
-                m, p = sum(r["done_gpu_s"] for r in card), sum(r["done_projected_gpu_s"] for r in card)
-                print(f"  on {device}: {sum(r['cases_done'] for r in card)} cases, {m / 3600:.2f} GPU-hours measured, "
+                on_card = [n for n in done if devices.get(n) == device and n in tank_s]
+                m, p = sum(done[n] for n in on_card), sum(tank_s[n] for n in on_card)
+                print(f"  on {device}: {len(on_card)} cases, {m / 3600:.2f} GPU-hours measured, "
                       f"{p / 3600:.2f} projected: measured / projected = {m / p if p > 0 else float('nan'):.3f}")
         diverged = table_diverged(a.table)
         if diverged:

@@ -7,6 +7,7 @@ Exit codes: 0 done, 1 the simulation diverged (its summary is still written), 2 
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import json
 import sys
 from pathlib import Path
@@ -95,13 +96,18 @@ def cmd_run(args) -> int:
     return 0
 
 
+def _name_matches(name: str, text: str) -> bool:
+    """--only TEXT: an fnmatch pattern on the whole name when it holds * ? or [ (as owsc sweep's), else a part of it."""
+    return fnmatch.fnmatchcase(name, text) if any(c in text for c in "*?[") else text in name
+
+
 def cmd_grid(args) -> int:
     """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones."""
     from .running.grid import expand_grid
     from .running.output import discard_run_dir
     from .running.runner import CHECKPOINT, check_scene, run_case
 
-    runs = [r for r in expand_grid(args.grid) if all(s in r.name for s in args.only)]
+    runs = [r for r in expand_grid(args.grid) if all(_name_matches(r.name, s) for s in args.only)]
     if not runs:
         raise ConfigError("--only", f"no run of {args.grid} matches {args.only}")
     if args.list:
@@ -197,7 +203,8 @@ def main(argv: list[str] | None = None) -> int:
     grid.add_argument("grid", help="grid YAML file")
     grid.add_argument("--list", action="store_true", help="print each run's name and command, run nothing")
     grid.add_argument("--only", action="append", default=[], metavar="TEXT",
-                      help="keep runs whose name contains TEXT (repeatable: all must match), e.g. --only single --only wc-4_")
+                      help="keep runs whose name contains TEXT, or matches it as an fnmatch pattern when it holds * ? or [ "
+                           "(repeatable: all must match), e.g. --only single --only wc-4_, or --only 'dual_*'")
     grid.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override for every run")
     grid.add_argument("--device", default=None, help="cpu or cuda (default: cuda when present, else cpu)")
     grid.add_argument("--out", default="runs/grid", help="folder of the runs, one sub-folder each (default runs/grid)")

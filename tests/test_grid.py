@@ -46,3 +46,23 @@ def test_grid_runs_and_a_rerun_repeats_nothing(tmp_path, capsys):
     from solver.config import load_config
 
     assert load_config(out / "run_damping-2" / "config.yaml").pto.damping == [2.0]
+
+
+def test_grid_only_takes_a_part_of_the_name_or_a_pattern_as_owsc_sweep_does(capsys):
+    """--only dual_* (sweep's fnmatch) and --only dual --only wc-4_ (parts, all must match) pick the same
+    kind of runs; a pattern is matched on the whole name, so 'wc-4_*' (no run's name starts so) matches none."""
+    from solver.cli import main
+
+    def listed(*only):
+        args = ["grid", "configs/paper/grid.yaml", "--list"]
+        for o in only:
+            args += ["--only", o]
+        assert main(args) == 0
+        return [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+
+    dual = listed("dual_*")
+    assert len(dual) == 4 * 6 * 6 * 3 and all(n.startswith("dual_") for n in dual)
+    assert listed("dual_wc-4_*") == listed("dual", "wc-4_") == [n for n in dual if n.startswith("dual_wc-4_")]
+    assert len(listed("single_*", "*rectangular*")) == 6 * 6
+    assert main(["grid", "configs/paper/grid.yaml", "--list", "--only", "wc-4_*"]) == 2
+    assert "'--only'" in capsys.readouterr().err

@@ -212,6 +212,7 @@ def main(argv=None) -> int:
         except (KeyError, ValueError, OSError) as e:  # not a sweep table
             ap.error(f"argument --table: {a.table} is not an owsc sweep table ({e})")
     try:
+        batches = grid_batches(a.grid)  # project's rows, one a batch in this order
         rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done,
                        sibling_calibration_runs=a.sibling_calibration_runs)
     except ValueError as e:  # solver.ConfigError of a bad --set
@@ -230,7 +231,8 @@ def main(argv=None) -> int:
     if done is not None:
         n_done = sum(r["cases_done"] for r in rows)
         measured, projected = sum(r["done_gpu_s"] for r in rows), sum(r["done_projected_gpu_s"] for r in rows)
-        unknown = len(set(done) - {run.name for run in expand_grid(a.grid)})
+        tank_s = {run.name: row["tank_gpu_s"] for row, runs in zip(rows, batches.values(), strict=True) for run in runs}
+        unknown = len(set(done) - set(tank_s))
         left = sum(r["left_gpu_s"] for r in rows) / 3600
         ratio = measured / projected if projected > 0 else float("nan")
         print(f"{a.table}: {n_done} of {n} cases done in {measured / 3600:.2f} GPU-hours measured (their batches' wall "
@@ -240,7 +242,6 @@ def main(argv=None) -> int:
               + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
         devices = table_devices(a.table)
         if len(set(devices.values())) > 1:  # one ratio over several cards would mix their speeds
-            tank_s = {run.name: row["tank_gpu_s"] for row, runs in zip(rows, grid_batches(a.grid).values()) for run in runs}
             for device in sorted(set(devices.values())):
                 on_card = [n for n in done if devices.get(n) == device and n in tank_s]
                 m, p = sum(done[n] for n in on_card), sum(tank_s[n] for n in on_card)

@@ -26,13 +26,18 @@
 #   6. (scene, not in all) The scene's lengths in wavelengths on the same WC4 flap as 1 (issue 22's map): the paddle
 #      1.5 L and 1 L from the flap (against 2), the damping zone 0.5 L after it (against 1), the zone 1 L and 0.75 L
 #      long (against 1.5), with the baseline again for this machine's wall times; about 4 minutes.
-# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|schemes|scene|all]   (default all: 1-3, about
+#   7. (band, not in all) The run-to-run band at H/dp 15 on the GPU, which one card cannot give by repeating a
+#      run (it repeats bit for bit): the grid's scheme with its time step 0.1 % shorter and longer (--set sph.cfl=0.1998,
+#      0.2002, as the CPU's band at H/dp 7.5 in RESULTS, "The run-to-run band") over WCS's rectangular layouts
+#      (default "4") at the grid's paddle scale; compare each with the grid's table by benchmarks/compare_tables.py,
+#      the yardstick for 5's schemes; about 5 minutes.
+# Usage on the GPU machine: bash benchmarks/gpu_cost_checks.sh [maps|sweep|sound|gradient|fourtakas|schemes|band|scene|all]   (default all: 1-3, about
 # 10 minutes: run maps and sweep as two calls to stay inside a call's 10 minutes)
 # Writes to $OUT: knob_map.tgz and knob_map_cfl0.4.tgz (maps), sweep_wc4.tgz (sweep), sweep_sound5.tgz
-# (sound), sweep_gradient.tgz, sweep_fourtakas.tgz, sweep_schemes.tgz, knob_map_scene.tgz (scene), log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
+# (sound), sweep_gradient.tgz, sweep_fourtakas.tgz, sweep_schemes.tgz, sweep_band.tgz, knob_map_scene.tgz (scene), log.txt; no VTK, no npz files (particles, checkpoints, warm starts).
 set -uo pipefail
 part=${1:-all}
-case $part in maps|sweep|sound|gradient|fourtakas|schemes|scene|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|schemes|scene|all]" >&2; exit 2;; esac
+case $part in maps|sweep|sound|gradient|fourtakas|schemes|band|scene|all) ;; *) echo "usage: $0 [maps|sweep|sound|gradient|fourtakas|schemes|band|scene|all]" >&2; exit 2;; esac
 export PYTHONUNBUFFERED=1
 work=/tmp/cost_checks
 rm -rf "$work" && mkdir -p "$work" "$OUT"
@@ -70,11 +75,12 @@ if [ "$part" = sound ]; then
   pack sweep_sound5.tgz sound5_wc4 sound5_wc2
 fi
 # One scheme over one condition's rectangular layout at the grid's own paddle scale (5 above; "grid" is the grid's
-# own scheme, for wall times from the same card as the others: needed on any card but the grid's H100).
+# own scheme, for wall times from the same card as the others: needed on any card but the grid's H100; cflC is the
+# grid's scheme at CFL C, 7 above).
 scheme_layout() {
   local name=$1 wc=$2 layout="single_wc-${2}_shape-rectangular_*" scheme=() scale
   case $name in gradient) scheme=(--set sph.density_gradient=in_force_pass);;
-    fourtakas) scheme=(--set sph.density_diffusion=fourtakas);; grid) ;; esac
+    fourtakas) scheme=(--set sph.density_diffusion=fourtakas);; cfl*) scheme=(--set "sph.cfl=${name#cfl}");; grid) ;; esac
   scale=$(python3 -c "import fnmatch, pyarrow.parquet as pq; t = pq.read_table('benchmarks/results/grid_hdp15/results.parquet')
 print(repr(next(r['calibration_factor'] for r in t.to_pylist() if fnmatch.fnmatch(r['case'], '$layout'))))") || \
     { echo "no calibrated row of $layout in results/grid_hdp15" >&2; [ "$status" -ne 0 ] || status=2; return; }
@@ -88,6 +94,10 @@ fi
 if [ "$part" = schemes ]; then  # the grid's scheme and both one-pass-fewer schemes in one call, one condition each
   for wc in ${WCS:-4}; do for name in grid gradient fourtakas; do scheme_layout "$name" "$wc"; done; done
   pack sweep_schemes.tgz $(cd "$work" && ls -d grid_wc* gradient_wc* fourtakas_wc*)
+fi
+if [ "$part" = band ]; then
+  for wc in ${WCS:-4}; do for name in cfl0.1998 cfl0.2002; do scheme_layout "$name" "$wc"; done; done
+  pack sweep_band.tgz $(cd "$work" && ls -d cfl*_wc*)
 fi
 ls -la "$OUT"
 echo "exit $status (the first failing step's; the sweep exits 1 where a case diverged)"

@@ -6,7 +6,7 @@ arrival, and the same coarse scene with the paper configs' wave scheme. H/dp 2 i
 scene allows (waves.min_depth_over_dp = 10 rows in its 0.2 m depth).
 
 The suite runs the coarse scene with both schemes (about 6 minutes of a 2-core host). The loss at a
-second resolution, H/dp 3 (about 11 minutes more, two thirds of this module's time), is marked `slow`
+second resolution, H/dp 3 (7-11 minutes more by the host's load, two thirds of this module's time), is marked `slow`
 and left out of the suite: `python -m pytest -m slow` runs it. The suite keeps a check that the
 scheme's dissipation falls with resolution in tests/test_standing_wave.py (d/dp 20 and 30).
 """
@@ -54,7 +54,7 @@ def test_progressive_wave_loss_is_bounded_and_the_wave_scheme_loses_less(tmp_pat
     0.003; about 90 s on one core). The artificial viscosity alone (nu = alpha h c0 / 8, amplitude decay
     2 nu k^2 / c_g in x) accounts for 2.3 % a wavelength; measured 15.6 / 15.2 %, bound 20 %. The paper
     configs' wave scheme at the same H/dp (about 100 s) loses less: 9.7 / 10.1 %, 0.62 / 0.67 of the
-    default's (re-measured in session 42: the same figures); the bound is 0.8 of it."""
+    default's (re-measured when the H/dp 3 run became its own test: the same figures); the bound is 0.8 of it."""
     coarse = _losses(_flume(tmp_path, "coarse", 0.02))
     wave_scheme = _losses(_flume(tmp_path, "wave_scheme", 0.02, _wave_scheme()))
     for default, scheme in zip(coarse, wave_scheme, strict=True):

@@ -106,17 +106,19 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             reference_particles: int = REFERENCE_PARTICLES, reference_steps: int = REFERENCE_STEPS,
             reference_tank_s: float = REFERENCE_TANK_S,
             reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=(),
-            done: dict[str, float] | None = None, sibling_calibration_runs: int = SIBLING_CALIBRATION_RUNS) -> list[dict]:
+            done: dict[str, float] | None = None, sibling_calibration_runs: int = SIBLING_CALIBRATION_RUNS,
+            batches: OrderedDict[tuple, list[GridRun]] | None = None) -> list[dict]:
     """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds; ``overrides``
     (KEY=VALUE, as ``owsc sweep --set``) on top of every case. With ``done`` (case name -> measured GPU
     seconds a tank, a sweep table's ``wall_time_per_tank_s``), each row also has ``cases_done``,
     ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases) and ``left_gpu_s``
-    (the projection of its other cases, with its calibration unless a done case shares that calibration)."""
+    (the projection of its other cases, with its calibration unless a done case shares that calibration).
+    ``batches``: ``grid_batches(grid)`` where the caller has it already (the rows follow its order)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
     per_particle_step = reference_tank_s / (reference_particles * reference_steps)
     calibration_per_particle_step = reference_calibration_run_s / (reference_particles * reference_steps)
-    batches = grid_batches(grid)
+    batches = grid_batches(grid) if batches is None else batches
     laid_out = []  # per batch: its runs, particles, steps, calibration (key, work) or None
     for key, runs in batches.items():
         cfg = load_config(key[0], list(key[1]) + list(overrides))
@@ -212,9 +214,9 @@ def main(argv=None) -> int:
         except (KeyError, ValueError, OSError) as e:  # not a sweep table
             ap.error(f"argument --table: {a.table} is not an owsc sweep table ({e})")
     try:
-        batches = grid_batches(a.grid)  # project's rows, one a batch in this order
+        batches = grid_batches(a.grid)  # laid out once: project's rows follow it, one a batch
         rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done,
-                       sibling_calibration_runs=a.sibling_calibration_runs)
+                       sibling_calibration_runs=a.sibling_calibration_runs, batches=batches)
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
     for r in rows:

@@ -15,9 +15,10 @@ largest value over the table's dampings; a case pairs rows of equal shape, wave 
 2. ``single_cf_at_most_half``: a single flap's capture factor stays at or below 0.5, the limit of a
    two-dimensional body that radiates to both sides: holds where no single row exceeds it. Where the table has
    the clean window's CF (before the paddle returns the flaps' reflections), its largest is given beside it.
-3. ``dual_beats_single``: the dual total exceeds the single power in most cases (section 5, 2).
+3. ``dual_beats_single``: the dual total exceeds the single power in most cases (section 5, 2); the case
+   of the least ratio dual / single is named.
 4. ``dual_below_two_singles``: the dual total is below twice the single power, two isolated flaps
-   (section 5): holds where it is in every case.
+   (section 5): holds where it is in every case; the case of the largest ratio is named.
 5. ``one_wavelength_worst``: one wavelength is the worst spacing (section 5, 3): per shape, condition
    and damping with spacing 1 L and another, the spacing of the least dual total; holds where it is
    1 L in more than half.
@@ -128,14 +129,22 @@ def _pairs(rows):
     return [(d, alone[k]) for d in dual if (k := (d["shape"], d["wave_condition"], d["damping"])) in alone]
 
 
+def _ratios(pairs, singles: float):
+    """(dual total / (singles x single power), dual case) for each pair whose single flap absorbed anything."""
+    return [(d["power_total_w"] / (singles * s["power_total_w"]), d["case"]) for d, s in pairs if s["power_total_w"] > 0]
+
+
 def dual_beats_single(rows, scene=None) -> Verdict:
     paper = "In most cases two flaps absorb more in total than one (section 5, 2)."
     pairs = _pairs(rows)
     if not pairs:
         return Verdict("dual_beats_single", paper, None, "no dual row with a single row of its shape, condition and damping")
     k = sum(d["power_total_w"] > s["power_total_w"] for d, s in pairs)
+    ratio, case = min(_ratios(pairs, 1.0), default=(None, None))
+    least = f"; least ratio dual / single {ratio:.3f} ({case})" if case else ""
     return Verdict("dual_beats_single", paper, _most(k, len(pairs)),
-                   f"dual total above the single power in {k} of {len(pairs)} cases", {"cases": len(pairs), "above": k})
+                   f"dual total above the single power in {k} of {len(pairs)} cases{least}",
+                   {"cases": len(pairs), "above": k, "min_ratio": ratio, "min_case": case})
 
 
 def dual_below_two_singles(rows, scene=None) -> Verdict:
@@ -144,10 +153,11 @@ def dual_below_two_singles(rows, scene=None) -> Verdict:
     if not pairs:
         return Verdict("dual_below_two_singles", paper, None, "no dual row with a single row of its shape, condition and damping")
     k = sum(d["power_total_w"] < 2 * s["power_total_w"] for d, s in pairs)
-    ratio = max(d["power_total_w"] / (2 * s["power_total_w"]) for d, s in pairs if s["power_total_w"] > 0)
+    ratio, case = max(_ratios(pairs, 2.0), default=(None, None))
+    largest = f"; largest ratio dual / (2 x single) {ratio:.3f} ({case})" if case else ""
     return Verdict("dual_below_two_singles", paper, k == len(pairs),
-                   f"dual total below twice the single power in {k} of {len(pairs)} cases; largest ratio "
-                   f"dual / (2 x single) {ratio:.3f}", {"cases": len(pairs), "below": k, "max_ratio": ratio})
+                   f"dual total below twice the single power in {k} of {len(pairs)} cases{largest}",
+                   {"cases": len(pairs), "below": k, "max_ratio": ratio, "max_case": case})
 
 
 def one_wavelength_worst(rows, scene=None) -> Verdict:

@@ -141,3 +141,25 @@ def test_bad_input_exits_2_naming_the_fault(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         cli.main(["conclusions", str(table), "--out", str(tmp_path / "file")])
     assert e.value.code == 2 and "is a file" in capsys.readouterr().err
+
+
+def test_the_pair_nearest_each_dual_bound_is_named():
+    """Claims 3 and 4 name the case that comes nearest to breaking them (or breaks them): here one pair
+    (diamond, wc1, nu = 100, 1 L) below its single flap, another (rectangular, wc5, nu = 10, 1.35 L) at 0.99
+    of two single flaps."""
+    def power(shape, wc, nu, spacing):
+        p = paper_like(shape, wc, nu, spacing)
+        if (shape, wc, nu, spacing) == ("diamond", "wc1", 100.0, 1.0):
+            return [0.5 * paper_like(shape, wc, nu, None)[0], 0.4 * paper_like(shape, wc, nu, None)[0]]
+        if (shape, wc, nu, spacing) == ("rectangular", "wc5", 10.0, 1.35):
+            return [1.0 * paper_like(shape, wc, nu, None)[0], 0.98 * paper_like(shape, wc, nu, None)[0]]
+        return p
+
+    rows = grid(power)
+    beats, below = conclusions.dual_beats_single(rows, scene), conclusions.dual_below_two_singles(rows, scene)
+    assert beats.holds is True and beats.counts["above"] == beats.counts["cases"] - 1
+    assert beats.counts["min_case"] == "d_wc1_diamond_100_1" and beats.counts["min_ratio"] == pytest.approx(0.9)
+    assert "least ratio dual / single 0.900 (d_wc1_diamond_100_1)" in beats.evidence
+    assert below.holds is True and below.counts["max_case"] == "d_wc5_rectangular_10_1.35"
+    assert below.counts["max_ratio"] == pytest.approx(0.99)
+    assert "largest ratio dual / (2 x single) 0.990 (d_wc5_rectangular_10_1.35)" in below.evidence

@@ -35,6 +35,10 @@ largest value over the table's dampings; a case pairs rows of equal shape, wave 
    counts for water below the flap's top and level with it are given apart.
 9. ``flap_one_beats_flap_two``: the flap nearer the paddle absorbs more (section 4.2): holds where
    power_0 > power_1 in more than half the dual rows.
+10. ``flaps_closest_at_one_wavelength``: the two flaps differ least at a spacing of one wavelength (section
+   4.2.2.1): per shape, condition and damping with spacing 1 L and another, the flaps' difference
+   abs(P_I - P_II) / (P_I + P_II); holds where it is least at 1 L in more than half. Whether the difference
+   is "not significant", as the paper has it, is the reader's call: the evidence gives its range by spacing.
 
 Depths and the flap's top (``flaps.hinge_height_m + flaps.length_m``) come from each condition's
 config, found as plot-sweep finds it (agents.plot_sweep.config_for). Writes ``conclusions.json`` and
@@ -269,9 +273,35 @@ def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
                    {"rows": len(dual), "flap_one_more": k, "fraction_by_spacing": by_spacing})
 
 
+def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
+    paper = ("Flap I and flap II differ least at a spacing of one wavelength, where the paper finds the difference "
+             "not significant (section 4.2.2.1).")
+    _, dual = _single_and_dual(rows)
+    gap = {}  # (shape, condition, damping) -> {spacing: abs(P_I - P_II) / (P_I + P_II)}
+    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
+        spacings = {r["spacing_wavelengths"]: abs(r["power_0_w"] - r["power_1_w"]) / r["power_total_w"]
+                    for r in group if r["spacing_wavelengths"] is not None and r["power_total_w"] > 0}
+        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
+            gap[key] = spacings
+    if not gap:
+        return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
+    k = sum(g[ONE_WAVELENGTH] < min(v for s, v in g.items() if s != ONE_WAVELENGTH) for g in gap.values())
+    ranges = {}
+    for g in gap.values():
+        for spacing, v in g.items():
+            lo, hi = ranges.get(spacing, (v, v))
+            ranges[spacing] = (min(lo, v), max(hi, v))
+    spread = ", ".join(f"{_spacing(s)}: {lo:.2f}-{hi:.2f}" for s, (lo, hi) in sorted(ranges.items()))
+    return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
+                   f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "
+                   f"(its range by spacing: {spread})",
+                   {"cases": len(gap), "closest_at_one_wavelength": k,
+                    "difference_range_by_spacing": {_spacing(s): list(r) for s, r in sorted(ranges.items())}})
+
+
 CLAIMS = (rectangular_best, single_cf_at_most_half, dual_beats_single, dual_below_two_singles,
           one_wavelength_worst, cf_falls_with_depth, optimum_damping_when_deeper, cf_falls_from_least_damping,
-          flap_one_beats_flap_two)
+          flap_one_beats_flap_two, flaps_closest_at_one_wavelength)
 
 
 def scene_source(table: Path):

@@ -37,24 +37,26 @@ def grid(power, shapes=("rectangular", "diamond"), wcs=("wc1", "wc5"), dampings=
 def paper_like(shape, wc, nu, spacing):
     """Every claim true: rectangular best, CF <= 0.5 (flux 2 W/m), dual above one flap but below two,
     1 L worst, less power in deeper water, a peak in damping only where the flap is submerged (falling from the
-    least damping where it pierces the surface), flap I ahead."""
+    least damping where it pierces the surface), flap I ahead, the two flaps closest at 1 L."""
     p = (0.8 if shape == "rectangular" else 0.6) * (1.0 if wc == "wc1" else 0.7)
     p *= (1 - (nu - 40.0) ** 2 / 1e4) if wc == "wc5" else 1.1 - nu / 100
     if spacing is None:
         return [p]
     gain = 1.2 if spacing == 1.0 else 1.6
-    return [0.55 * gain * p, 0.45 * gain * p]
+    share = 0.52 if spacing == 1.0 else 0.55  # flap I's share: the flaps closest at 1 L
+    return [share * gain * p, (1 - share) * gain * p]
 
 
 def contrary(shape, wc, nu, spacing):
     """Every claim false: diamond best, CF above 0.5, dual below one flap or above two, 1 L best, more power
     in deeper water, no peak inside the dampings where the flap is submerged (and CF rising with the damping where
-    it pierces the surface), flap II ahead."""
+    it pierces the surface), flap II ahead, the two flaps furthest apart at 1 L."""
     p = (1.2 if shape == "diamond" else 1.1) * (1.0 if wc == "wc1" else 1.3) * nu / 100
     if spacing is None:
         return [p]
     gain = 2.5 if spacing == 1.0 else 0.9
-    return [0.4 * gain * p, 0.6 * gain * p]
+    share = 0.3 if spacing == 1.0 else 0.4  # flap I's share: the flaps furthest apart at 1 L
+    return [share * gain * p, (1 - share) * gain * p]
 
 
 CLAIMS = [c.__name__ for c in conclusions.CLAIMS]
@@ -73,7 +75,7 @@ def test_claims_without_their_rows_are_not_testable():
     untestable = {c for c, x in v.items() if x.holds is None}
     assert untestable == {"rectangular_best", "dual_beats_single", "dual_below_two_singles", "one_wavelength_worst",
                           "cf_falls_with_depth", "optimum_damping_when_deeper", "cf_falls_from_least_damping",
-                          "flap_one_beats_flap_two"}
+                          "flap_one_beats_flap_two", "flaps_closest_at_one_wavelength"}
     assert v["single_cf_at_most_half"].holds is True
     assert "no single-flap rows" in conclusions.single_cf_at_most_half([], scene).evidence
 
@@ -163,3 +165,17 @@ def test_the_pair_nearest_each_dual_bound_is_named():
     assert below.holds is True and below.counts["max_case"] == "d_wc5_rectangular_10_1.35"
     assert below.counts["max_ratio"] == pytest.approx(0.99)
     assert "largest ratio dual / (2 x single) 0.990 (d_wc5_rectangular_10_1.35)" in below.evidence
+
+
+def test_flaps_closest_at_one_wavelength_counts_each_case_and_gives_the_ranges():
+    """The flaps' difference |P_I - P_II| / (P_I + P_II): 0.04 at 1 L and 0.10 elsewhere in every case of the
+    paper-like table; one case (rectangular, wc1, nu = 10) made closest at 0.68 L (0.02) counts against it."""
+    rows = grid(paper_like)
+    v = conclusions.flaps_closest_at_one_wavelength(rows, scene)
+    assert v.holds is True and v.counts["closest_at_one_wavelength"] == v.counts["cases"] == 12
+    assert v.counts["difference_range_by_spacing"]["spacing 1 L"] == pytest.approx([0.04, 0.04])
+    assert v.counts["difference_range_by_spacing"]["spacing 0.68 L"] == pytest.approx([0.10, 0.10])
+    (r,) = [r for r in rows if r["case"] == "d_wc1_rectangular_10_0.68"]
+    r["power_0_w"], r["power_1_w"] = 0.51 * r["power_total_w"], 0.49 * r["power_total_w"]
+    v = conclusions.flaps_closest_at_one_wavelength(rows, scene)
+    assert v.counts["closest_at_one_wavelength"] == 11 and "least at 1 L in 11 of 12 cases" in v.evidence

@@ -164,14 +164,23 @@ def dual_below_two_singles(rows, scene=None) -> Verdict:
                    {"cases": len(pairs), "below": k, "max_ratio": ratio, "max_case": case})
 
 
+def _cases_by_spacing(rows, value) -> dict[tuple, dict[float, float]]:
+    """Per (shape, condition, damping) with spacing 1 L and another: {spacing: value(dual row)} (rows without a
+    spacing, or whose value is None, left out)."""
+    _, dual = _single_and_dual(rows)
+    cases = {}
+    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
+        spacings = {r["spacing_wavelengths"]: v for r in group
+                    if r["spacing_wavelengths"] is not None and (v := value(r)) is not None}
+        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
+            cases[key] = spacings
+    return cases
+
+
 def one_wavelength_worst(rows, scene=None) -> Verdict:
     paper = "A spacing of one wavelength is the worst: the flaps move in phase (section 5, 3)."
-    _, dual = _single_and_dual(rows)
-    worst = {}
-    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
-        spacings = {r["spacing_wavelengths"]: r["power_total_w"] for r in group if r["spacing_wavelengths"] is not None}
-        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
-            worst[key] = min(spacings, key=spacings.get)
+    worst = {key: min(spacings, key=spacings.get)
+             for key, spacings in _cases_by_spacing(rows, lambda r: r["power_total_w"]).items()}
     if not worst:
         return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
     tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
@@ -276,21 +285,16 @@ def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
 def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
     paper = ("Flap I and flap II differ least at a spacing of one wavelength, where the paper finds the difference "
              "not significant (section 4.2.2.1).")
-    _, dual = _single_and_dual(rows)
-    gap = {}  # (shape, condition, damping) -> {spacing: abs(P_I - P_II) / (P_I + P_II)}
-    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
-        spacings = {r["spacing_wavelengths"]: abs(r["power_0_w"] - r["power_1_w"]) / r["power_total_w"]
-                    for r in group if r["spacing_wavelengths"] is not None and r["power_total_w"] > 0}
-        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
-            gap[key] = spacings
+    gap = _cases_by_spacing(rows, lambda r: abs(r["power_0_w"] - r["power_1_w"]) / r["power_total_w"]
+                            if r["power_total_w"] > 0 else None)  # the flaps' difference abs(P_I - P_II) / (P_I + P_II)
     if not gap:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
     k = sum(g[ONE_WAVELENGTH] < min(v for s, v in g.items() if s != ONE_WAVELENGTH) for g in gap.values())
-    ranges = {}
+    by_spacing = {}
     for g in gap.values():
         for spacing, v in g.items():
-            lo, hi = ranges.get(spacing, (v, v))
-            ranges[spacing] = (min(lo, v), max(hi, v))
+            by_spacing.setdefault(spacing, []).append(v)
+    ranges = {spacing: (min(vs), max(vs)) for spacing, vs in by_spacing.items()}
     spread = ", ".join(f"{_spacing(s)}: {lo:.2f}-{hi:.2f}" for s, (lo, hi) in sorted(ranges.items()))
     return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
                    f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "

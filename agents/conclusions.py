@@ -294,13 +294,13 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
     for g in gap.values():
         for spacing, v in g.items():
             by_spacing.setdefault(spacing, []).append(v)
-    ranges = {spacing: (min(vs), max(vs)) for spacing, vs in by_spacing.items()}
-    spread = ", ".join(f"{_spacing(s)}: {lo:.2f}-{hi:.2f}" for s, (lo, hi) in sorted(ranges.items()))
+    ranges = {_spacing(s): [min(vs), max(vs)] for s, vs in sorted(by_spacing.items())}
+    spread = ", ".join(f"{name}: {lo:.2f}-{hi:.2f}" for name, (lo, hi) in ranges.items())
     return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
                    f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "
                    f"(its range by spacing: {spread})",
                    {"cases": len(gap), "closest_at_one_wavelength": k,
-                    "difference_range_by_spacing": {_spacing(s): list(r) for s, r in sorted(ranges.items())}})
+                    "difference_range_by_spacing": ranges})
 
 
 CLAIMS = (rectangular_best, single_cf_at_most_half, dual_beats_single, dual_below_two_singles,

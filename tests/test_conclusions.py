@@ -150,12 +150,12 @@ def test_the_pair_nearest_each_dual_bound_is_named():
     (diamond, wc1, nu = 100, 1 L) below its single flap, another (rectangular, wc5, nu = 10, 1.35 L) at 0.99
     of two single flaps."""
     def power(shape, wc, nu, spacing):
-        p = paper_like(shape, wc, nu, spacing)
+        one = paper_like(shape, wc, nu, None)[0]  # the single flap's power
         if (shape, wc, nu, spacing) == ("diamond", "wc1", 100.0, 1.0):
-            return [0.5 * paper_like(shape, wc, nu, None)[0], 0.4 * paper_like(shape, wc, nu, None)[0]]
+            return [0.5 * one, 0.4 * one]
         if (shape, wc, nu, spacing) == ("rectangular", "wc5", 10.0, 1.35):
-            return [1.0 * paper_like(shape, wc, nu, None)[0], 0.98 * paper_like(shape, wc, nu, None)[0]]
-        return p
+            return [1.0 * one, 0.98 * one]
+        return paper_like(shape, wc, nu, spacing)
 
     rows = grid(power)
     beats, below = conclusions.dual_beats_single(rows, scene), conclusions.dual_below_two_singles(rows, scene)

@@ -88,6 +88,38 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     assert "1 of the 2 done diverged (owsc sweep --retry-diverged runs them again): single_damping-2_shape-diamond" in out
 
 
+def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, capsys):
+    """--cache-dir: a calibration the sweep's cache holds is not counted in what is left; the layouts whose
+    calibration is still to make are named."""
+    from solver import load_config
+    from solver.running.calibration import result_path
+
+    grid = tmp_path / "grid.yaml"  # single and dual, one shape, 6 s runs: two calibrations
+    grid.write_text(f"base: {TINY_SINGLE[0]}\naxes:\n  pto.damping: [0.5, 2.0]\n"
+                    "layouts:\n  single:\n    flaps.count: 1\n    run.duration_s: 6\n"
+                    "  dual:\n    flaps.count: 2\n    flaps.spacing_wavelengths: 0.5\n    run.duration_s: 6\n")
+    table = tmp_path / "results.csv"  # one single case done: the single layout's calibration is made
+    table.write_text('"case","wall_time_per_tank_s","diverged"\n"single_damping-0.5",10.0,false\n')
+    (single, _), (dual, _) = grid_cost.grid_batches(str(grid)).items()
+    key = grid_cost.calibration_work(load_config(dual[0], list(dual[1])))[0]
+    kw = dict(reference=TINY_SINGLE, done=grid_cost.table_times(table))
+    before = {r["batch"]: r for r in grid_cost.project(str(grid), cache_dir=tmp_path / "cache", **kw)}
+    assert before["dual"]["left_gpu_s"] > 2 * before["dual"]["tank_gpu_s"] and not before["dual"]["calibration_cached"]
+    assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path)]) == 0
+    assert "calibrations still to make for the cases left, by " + str(tmp_path) + ": 1 (dual)" in capsys.readouterr().out
+    path = result_path(key, tmp_path / "cache")
+    path.parent.mkdir(parents=True)
+    path.write_text("{}")
+    after = {r["batch"]: r for r in grid_cost.project(str(grid), cache_dir=tmp_path / "cache", **kw)}
+    assert after["dual"]["calibration_cached"] and after["dual"]["left_gpu_s"] == pytest.approx(2 * after["dual"]["tank_gpu_s"])
+    assert after["single"]["left_gpu_s"] == pytest.approx(before["single"]["left_gpu_s"])  # made by its done case
+    assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path / "cache")]) == 0
+    assert "calibrations still to make for the cases left, by " + str(tmp_path / "cache") + ": 0\n" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path / "nowhere")])
+    assert "--cache-dir: no such folder" in capsys.readouterr().err
+
+
 def test_a_table_from_two_cards_gets_a_ratio_for_each(tmp_path, capsys):
     """A grid run in pieces on two kinds of card: the measured / projected ratio is given card by card."""
     table = tmp_path / "results.csv"  # the tiny grid's two single cases, one on each card, 3 and 1 s a tank
@@ -106,6 +138,7 @@ def test_a_table_from_two_cards_gets_a_ratio_for_each(tmp_path, capsys):
                                          (["--calibration-runs", "-1"], "--calibration-runs"),
                                          (["--set", "sph.bogus=1"], "'sph.bogus': unknown key"),
                                          (["--table", "missing.parquet"], "--table: no such file"),
+                                         (["--cache-dir", "."], "--cache-dir: needs --table"),
                                          ([], "does not exist")])
 def test_bad_arguments_name_the_field(args, field, capsys, tmp_path):
     grid = TINY_GRID if args else str(tmp_path / "missing.yaml")

@@ -1,7 +1,7 @@
 """What a case grid would cost on one GPU, projected from one measured case.
 
     python benchmarks/grid_cost.py configs/paper/grid.yaml [--cfl 0.4] [--set KEY=VALUE ...] [--out TABLE.csv]
-        [--table SWEEP/results.parquet]
+        [--table SWEEP/results.parquet [--cache-dir CACHE]]
 
 Each batch of the grid (the cases that differ only in their damping, as ``owsc sweep`` groups them) is
 laid out without being stepped, for its particles per tank. Its steps are the measured case's, scaled by
@@ -28,7 +28,9 @@ smaller ones miss.
 (``wall_time_per_tank_s``, calibrations not included) set beside this projection of the same cases, and the
 rest is projected as left, in projected hours and at the measured over projected ratio: where a grid run in
 pieces stands. Where the table's cases ran on more than one card (its ``device`` column), the ratio is also
-given card by card.
+given card by card. With ``--cache-dir`` (the sweep's calibration cache, as ``owsc sweep --cache-dir``), the
+calibrations it holds are not counted as left, as the sweep's time budget counts them, and the layouts whose
+calibration is still to make are named.
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ from ..config import load_config
 from ..core.constants import smoothing_length, sound_speed_m_s
 from ..errors import ConfigError
 from ..running import output
-from ..running.calibration import cache_key, empty_tank_config, upstream_key
+from ..running.calibration import cache_key, empty_tank_config, result_path, upstream_key
 from ..running.grid import GridRun, expand_grid
 from ..scene.build import build_scene
 
@@ -107,13 +109,15 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             reference_tank_s: float = REFERENCE_TANK_S,
             reference_calibration_run_s: float = REFERENCE_CALIBRATION_RUN_S, overrides=(),
             done: dict[str, float] | None = None, sibling_calibration_runs: int = SIBLING_CALIBRATION_RUNS,
-            batches: OrderedDict[tuple, list[GridRun]] | None = None) -> list[dict]:
+            batches: OrderedDict[tuple, list[GridRun]] | None = None, cache_dir=None) -> list[dict]:
     """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds; ``overrides``
     (KEY=VALUE, as ``owsc sweep --set``) on top of every case. With ``done`` (case name -> measured GPU
     seconds a tank, a sweep table's ``wall_time_per_tank_s``), each row also has ``cases_done``,
     ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases) and ``left_gpu_s``
-    (the projection of its other cases, with its calibration unless a done case shares that calibration).
-    ``batches``: ``grid_batches(grid)`` where the caller has it already (the rows follow its order)."""
+    (the projection of its other cases, with its calibration unless a done case shares that calibration or
+    ``cache_dir``, a calibration cache as ``owsc sweep --cache-dir``'s, holds it; each row's
+    ``calibration_cached`` says whether it does). ``batches``: ``grid_batches(grid)`` where the caller has it
+    already (the rows follow its order)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
     per_particle_step = reference_tank_s / (reference_particles * reference_steps)
@@ -125,6 +129,9 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
         particles, bound_steps = tank_work(cfg, cfl)
         laid_out.append((runs, particles, step_factor * bound_steps, _calibration(cfg, cfl) if calibration_runs else None))
     made = {c[0] for runs, _, _, c in laid_out if c is not None and done and any(r.name in done for r in runs)}
+    cached = {c[0] for _, _, _, c in laid_out if c is not None and cache_dir is not None
+              and result_path(c[0], cache_dir).is_file()}  # counted as made, as owsc sweep's time budget does
+    made |= cached
     rows, calibrated, siblings = [], set(), set()
     for runs, particles, steps, calibration in laid_out:
         tank_s = particles * steps * per_particle_step
@@ -139,7 +146,7 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             calibration_s = n_runs * calibration[1] * step_factor * calibration_per_particle_step
         row = {"batch": re.sub(r"_damping-[^_]+", "", runs[0].name), "cases": len(runs), "particles_per_tank": particles,
                "steps_estimated": round(steps), "tank_gpu_s": tank_s, "cases_gpu_s": len(runs) * tank_s,
-               "calibration_gpu_s": calibration_s}
+               "calibration_gpu_s": calibration_s, "calibration_cached": calibration is not None and calibration[0] in cached}
         if done is not None:
             finished = [r.name for r in runs if r.name in done]
             pending_calibration = calibration_s if calibration is None or calibration[0] not in made else 0.0
@@ -195,6 +202,9 @@ def main(argv=None) -> int:
                     help="config override on top of every case, as owsc sweep --set (repeatable)")
     ap.add_argument("--table", default=None, help="an owsc sweep table of this grid (results.parquet or .csv): "
                                                   "its cases' measured GPU time against the projection, and what is left")
+    ap.add_argument("--cache-dir", default=None,
+                    help="with --table: the sweep's calibration cache (as owsc sweep --cache-dir): the calibrations "
+                         "it holds are not counted as left, and those still to make are named")
     ap.add_argument("--out", default=None, help="also write the rows to this CSV file")
     a = ap.parse_args(argv)
     if a.cfl is not None and not (math.isfinite(a.cfl) and a.cfl > 0):
@@ -213,10 +223,15 @@ def main(argv=None) -> int:
             done = table_times(a.table)
         except (KeyError, ValueError, OSError) as e:  # not a sweep table
             ap.error(f"argument --table: {a.table} is not an owsc sweep table ({e})")
+    if a.cache_dir is not None:
+        if a.table is None:
+            ap.error("argument --cache-dir: needs --table (it changes only what is left)")
+        if not Path(a.cache_dir).is_dir():
+            ap.error(f"argument --cache-dir: no such folder {a.cache_dir}")
     try:
         batches = grid_batches(a.grid)  # laid out once: project's rows follow it, one a batch
         rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done,
-                       sibling_calibration_runs=a.sibling_calibration_runs, batches=batches)
+                       sibling_calibration_runs=a.sibling_calibration_runs, batches=batches, cache_dir=a.cache_dir)
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
     for r in rows:
@@ -249,6 +264,11 @@ def main(argv=None) -> int:
                 m, p = sum(done[n] for n in on_card), sum(tank_s[n] for n in on_card)
                 print(f"  on {device}: {len(on_card)} cases, {m / 3600:.2f} GPU-hours measured, "
                       f"{p / 3600:.2f} projected: measured / projected = {m / p if p > 0 else float('nan'):.3f}")
+        if a.cache_dir is not None:
+            to_make = [r["batch"] for r in rows if r["calibration_gpu_s"] and not r["calibration_cached"]
+                       and r["left_gpu_s"] > (r["cases"] - r["cases_done"]) * r["tank_gpu_s"]]
+            print(f"calibrations still to make for the cases left, by {a.cache_dir}: {len(to_make)}"
+                  + (" (" + ", ".join(to_make[:6]) + (", ..." if len(to_make) > 6 else "") + ")" if to_make else ""))
         diverged = table_diverged(a.table)
         if diverged:
             print(f"{len(diverged)} of the {n_done} done diverged (owsc sweep --retry-diverged runs them again): "

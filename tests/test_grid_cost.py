@@ -105,13 +105,15 @@ def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, cap
     kw = dict(reference=TINY_SINGLE, done=grid_cost.table_times(table))
     before = {r["batch"]: r for r in grid_cost.project(str(grid), cache_dir=tmp_path / "cache", **kw)}
     assert before["dual"]["left_gpu_s"] > 2 * before["dual"]["tank_gpu_s"] and not before["dual"]["calibration_cached"]
+    assert before["dual"]["calibration_left"] and not before["single"]["calibration_left"]
     assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path)]) == 0
     assert "calibrations still to make for the cases left, by " + str(tmp_path) + ": 1 (dual)" in capsys.readouterr().out
     path = result_path(key, tmp_path / "cache")
     path.parent.mkdir(parents=True)
     path.write_text("{}")
     after = {r["batch"]: r for r in grid_cost.project(str(grid), cache_dir=tmp_path / "cache", **kw)}
-    assert after["dual"]["calibration_cached"] and after["dual"]["left_gpu_s"] == pytest.approx(2 * after["dual"]["tank_gpu_s"])
+    assert after["dual"]["calibration_cached"] and not after["dual"]["calibration_left"]
+    assert after["dual"]["left_gpu_s"] == pytest.approx(2 * after["dual"]["tank_gpu_s"])
     assert after["single"]["left_gpu_s"] == pytest.approx(before["single"]["left_gpu_s"])  # made by its done case
     assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path / "cache")]) == 0
     assert "calibrations still to make for the cases left, by " + str(tmp_path / "cache") + ": 0\n" in capsys.readouterr().out

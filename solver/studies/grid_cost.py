@@ -113,10 +113,10 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     """One row per batch of ``grid``: its cases, particles, estimated steps and GPU seconds; ``overrides``
     (KEY=VALUE, as ``owsc sweep --set``) on top of every case. With ``done`` (case name -> measured GPU
     seconds a tank, a sweep table's ``wall_time_per_tank_s``), each row also has ``cases_done``,
-    ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases) and ``left_gpu_s``
+    ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases), ``left_gpu_s``
     (the projection of its other cases, with its calibration unless a done case shares that calibration or
-    ``cache_dir``, a calibration cache as ``owsc sweep --cache-dir``'s, holds it; each row's
-    ``calibration_cached`` says whether it does). ``batches``: ``grid_batches(grid)`` where the caller has it
+    ``cache_dir``, a calibration cache as ``owsc sweep --cache-dir``'s, holds it) and ``calibration_left``
+    (whether that calibration is counted there); ``calibration_cached``: whether ``cache_dir`` holds it. ``batches``: ``grid_batches(grid)`` where the caller has it
     already (the rows follow its order)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
@@ -152,7 +152,8 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             pending_calibration = calibration_s if calibration is None or calibration[0] not in made else 0.0
             row.update({"cases_done": len(finished), "done_gpu_s": sum(done[n] for n in finished),
                         "done_projected_gpu_s": len(finished) * tank_s,
-                        "left_gpu_s": (len(runs) - len(finished)) * tank_s + (pending_calibration or 0.0)})
+                        "left_gpu_s": (len(runs) - len(finished)) * tank_s + (pending_calibration or 0.0),
+                        "calibration_left": bool(pending_calibration)})
         rows.append(row)
     return rows
 
@@ -265,8 +266,7 @@ def main(argv=None) -> int:
                 print(f"  on {device}: {len(on_card)} cases, {m / 3600:.2f} GPU-hours measured, "
                       f"{p / 3600:.2f} projected: measured / projected = {m / p if p > 0 else float('nan'):.3f}")
         if a.cache_dir is not None:
-            to_make = [r["batch"] for r in rows if r["calibration_gpu_s"] and not r["calibration_cached"]
-                       and r["left_gpu_s"] > (r["cases"] - r["cases_done"]) * r["tank_gpu_s"]]
+            to_make = [r["batch"] for r in rows if r["calibration_left"]]
             print(f"calibrations still to make for the cases left, by {a.cache_dir}: {len(to_make)}"
                   + (" (" + ", ".join(to_make[:6]) + (", ..." if len(to_make) > 6 else "") + ")" if to_make else ""))
         diverged = table_diverged(a.table)

@@ -100,7 +100,7 @@ def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, cap
                     "  dual:\n    flaps.count: 2\n    flaps.spacing_wavelengths: 0.5\n    run.duration_s: 6\n")
     table = tmp_path / "results.csv"  # one single case done: the single layout's calibration is made
     table.write_text('"case","wall_time_per_tank_s","diverged"\n"single_damping-0.5",10.0,false\n')
-    (single, _), (dual, _) = grid_cost.grid_batches(str(grid)).items()
+    _, (dual, _) = grid_cost.grid_batches(str(grid)).items()  # the dual layout's batch key
     key = grid_cost.calibration_work(load_config(dual[0], list(dual[1])))[0]
     kw = dict(reference=TINY_SINGLE, done=grid_cost.table_times(table))
     before = {r["batch"]: r for r in grid_cost.project(str(grid), cache_dir=tmp_path / "cache", **kw)}

@@ -116,8 +116,8 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases), ``left_gpu_s``
     (the projection of its other cases, with its calibration unless a done case shares that calibration or
     ``cache_dir``, a calibration cache as ``owsc sweep --cache-dir``'s, holds it) and ``calibration_left``
-    (whether that calibration is counted there); ``calibration_cached``: whether ``cache_dir`` holds it. ``batches``: ``grid_batches(grid)`` where the caller has it
-    already (the rows follow its order)."""
+    (whether that calibration is counted there); ``calibration_cached``: whether ``cache_dir`` holds it.
+    ``batches``: ``grid_batches(grid)`` where the caller has it already (the rows follow its order)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
     per_particle_step = reference_tank_s / (reference_particles * reference_steps)
@@ -129,8 +129,9 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
         particles, bound_steps = tank_work(cfg, cfl)
         laid_out.append((runs, particles, step_factor * bound_steps, _calibration(cfg, cfl) if calibration_runs else None))
     made = {c[0] for runs, _, _, c in laid_out if c is not None and done and any(r.name in done for r in runs)}
-    cached = {c[0] for _, _, _, c in laid_out if c is not None and cache_dir is not None
-              and result_path(c[0], cache_dir).is_file()}  # counted as made, as owsc sweep's time budget does
+    # a cached calibration counts as made, as owsc sweep's time budget counts it
+    cached = set() if cache_dir is None else {c[0] for *_, c in laid_out
+                                              if c is not None and result_path(c[0], cache_dir).is_file()}
     made |= cached
     rows, calibrated, siblings = [], set(), set()
     for runs, particles, steps, calibration in laid_out:

@@ -10,24 +10,38 @@
 #   GRID    e.g. configs/paper/grid.yaml; the options go to owsc sweep (e.g. --calibrate --only 'single_*';
 #           give the same ones every call: they are part of the sweep).
 # Writes to $OUT: results.parquet, results.csv, sweep.json, calibration.tgz and sweep.log. Copy the first
-# four into STORE and commit them before the next call. The sweep runs on ${DEVICE:-cuda}. Exit codes are
+# four into STORE and commit them before the next call (one on a warm machine resumes from its own folder,
+# below). The sweep runs on ${DEVICE:-cuda}. Exit codes are
 # owsc sweep's: 3 cases are left for the next call, 0 none are, 1 none are and some diverged (their rows
 # say how), 2 bad input, 143 stopped by the hard stop. --retry-diverged runs every diverged row again on
 # every call that has it: give it to one call, not to all.
+# On a machine still warm from an earlier call, the sweep resumes from that call's own folder (WORK,
+# default /tmp/sweep_pieces) where it was made for the same STORE, GRID and options and holds every case
+# STORE holds: a call made before the last one's files were copied into STORE repeats none of its cases.
+# STORE's calibrations join the cache either way (those already there are kept).
 # A hard stop 60 s after the budget (SIGTERM: the sweep stops at the end of its control interval; SIGKILL 30 s
-# later) keeps the call inside its limit; a batch stopped that way is lost with the machine and runs again
-# next time.
+# later) keeps the call inside its limit; a batch stopped that way resumes from its checkpoint in the next
+# call on the same warm machine, and runs again from its start on a fresh one.
 set -uo pipefail
 store=${1:?STORE folder}; grid=${2:?GRID file}; budget=${3:?BUDGET_S}; shift 3
 export PYTHONUNBUFFERED=1
-work=/tmp/sweep_pieces
-rm -rf "$work" && mkdir -p "$work/sweep" "$work/cache" "$OUT"
-for f in results.parquet results.csv sweep.json; do
-  if [ -f "$store/$f" ]; then cp "$store/$f" "$work/sweep/"; fi
-done
-if [ -f "$store/calibration.tgz" ]; then tar xzf "$store/calibration.tgz" -C "$work/cache"; fi
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || true
+work=${WORK:-/tmp/sweep_pieces}
 case $budget in ''|*[!0-9.]*|*.*.*) echo "BUDGET_S must be a number of seconds, got '$budget'" >&2; exit 2;; esac
+origin=$(printf '%s\n' "$store" "$grid" "$@")
+# The cases of a sweep folder's results.csv, one a line, sorted (none where it has no table).
+cases() { if [ -f "$1/results.csv" ]; then python3 -c "import csv, sys; print(*sorted(r['case'] for r in csv.DictReader(open(sys.argv[1]))), sep='\n')" "$1/results.csv"; fi; }
+if [ -f "$work/origin" ] && [ "$(cat "$work/origin")" = "$origin" ] && [ -z "$(LC_ALL=C comm -23 <(cases "$store") <(cases "$work/sweep"))" ]; then
+  echo "resuming from $work/sweep, the last call's folder on this machine ($(cases "$work/sweep" | wc -l) cases; $store: $(cases "$store" | wc -l))"
+else
+  rm -rf "$work" && mkdir -p "$work/sweep" "$work/cache"
+  for f in results.parquet results.csv sweep.json; do
+    if [ -f "$store/$f" ]; then cp "$store/$f" "$work/sweep/"; fi
+  done
+  printf '%s\n' "$origin" > "$work/origin"
+fi
+mkdir -p "$OUT"
+if [ -f "$store/calibration.tgz" ]; then tar xzf "$store/calibration.tgz" -C "$work/cache" --skip-old-files; fi
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || true
 hard=$(python3 -c "import math; print(math.ceil(float('$budget') + 60))")
 timeout --preserve-status -k 30 -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
   --out "$work/sweep" --cache-dir "$work/cache" --time-budget-s "$budget" "$@" 2>&1 | grep -v "^Module" > "$OUT/sweep.log"

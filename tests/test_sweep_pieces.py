@@ -1,0 +1,45 @@
+"""benchmarks/gpu_sweep_pieces.sh on the CPU (DEVICE=cpu): a call made before the last call's table was copied
+into STORE resumes from the last call's folder on the machine and repeats none of its cases; a folder made
+for another STORE is not resumed from."""
+
+import csv
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+GRID = "configs/tiny/grid.yaml"
+OPTIONS = ["--only", "single_*", "--max-tanks", "1"]  # two batches of one single-flap tank
+
+
+def piece(store: Path, out: Path, work: Path) -> subprocess.CompletedProcess:
+    """One call of the script with a budget shorter than a batch: it runs one batch and stops (exit 3) if
+    cases are left, or exits 0 when that batch was the last."""
+    env = {**os.environ, "DEVICE": "cpu", "OUT": str(out), "WORK": str(work),
+           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    return subprocess.run(["bash", "benchmarks/gpu_sweep_pieces.sh", str(store), GRID, "0.5", *OPTIONS],
+                          env=env, capture_output=True, text=True, timeout=600)
+
+
+def cases(out: Path) -> list[str]:
+    return [r["case"] for r in csv.DictReader(open(out / "results.csv"))]
+
+
+def test_a_call_on_a_warm_machine_resumes_from_its_own_folder(tmp_path):
+    store, work = tmp_path / "store", tmp_path / "work"
+    store.mkdir()
+    first = piece(store, tmp_path / "out1", work)
+    assert first.returncode == 3, first.stdout + first.stderr
+    assert cases(tmp_path / "out1") == ["single_damping-0.5"]
+    # STORE is left as it was (the first call's files not copied in): the second call resumes from WORK.
+    second = piece(store, tmp_path / "out2", work)
+    assert second.returncode == 0, second.stdout + second.stderr
+    assert "resuming from" in second.stdout
+    assert "2 cases (1 run now, 1 from the table), 0 diverged" in (tmp_path / "out2" / "sweep.log").read_text()
+    assert cases(tmp_path / "out2") == ["single_damping-0.5", "single_damping-2"]
+    # Another STORE (empty) on the same machine starts its own sweep: nothing of WORK's is taken.
+    other = tmp_path / "other_store"
+    other.mkdir()
+    third = piece(other, tmp_path / "out3", work)
+    assert third.returncode == 3 and "resuming from" not in third.stdout, third.stdout + third.stderr
+    assert cases(tmp_path / "out3") == ["single_damping-0.5"]

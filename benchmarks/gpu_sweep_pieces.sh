@@ -30,8 +30,9 @@ case $budget in ''|*[!0-9.]*|*.*.*) echo "BUDGET_S must be a number of seconds, 
 origin=$(printf '%s\n' "$store" "$grid" "$@")
 # The cases of a sweep folder's results.csv, one a line, sorted (none where it has no table).
 cases() { if [ -f "$1/results.csv" ]; then python3 -c "import csv, sys; print(*sorted(r['case'] for r in csv.DictReader(open(sys.argv[1]))), sep='\n')" "$1/results.csv"; fi; }
-if [ -f "$work/origin" ] && [ "$(cat "$work/origin")" = "$origin" ] && [ -z "$(LC_ALL=C comm -23 <(cases "$store") <(cases "$work/sweep"))" ]; then
-  echo "resuming from $work/sweep, the last call's folder on this machine ($(cases "$work/sweep" | wc -l) cases; $store: $(cases "$store" | wc -l))"
+in_store=$(cases "$store"); in_work=$(cases "$work/sweep")
+if [ -f "$work/origin" ] && [ "$(cat "$work/origin")" = "$origin" ] && [ -z "$(LC_ALL=C comm -23 <(echo "$in_store") <(echo "$in_work"))" ]; then
+  echo "resuming from $work/sweep, the last call's folder on this machine ($(grep -c . <<< "$in_work") cases; $store: $(grep -c . <<< "$in_store"))"
 else
   rm -rf "$work" && mkdir -p "$work/sweep" "$work/cache"
   for f in results.parquet results.csv sweep.json; do

@@ -120,6 +120,9 @@ def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, cap
     with pytest.raises(SystemExit):
         grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path / "nowhere")])
     assert "--cache-dir: no such folder" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # CACHE/calibration itself, passed for CACHE: an error, not "none cached"
+        grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(path.parent)])
+    assert "holds .json files but no calibration/ folder" in capsys.readouterr().err
 
 
 def test_a_table_from_two_cards_gets_a_ratio_for_each(tmp_path, capsys):

@@ -46,7 +46,7 @@ from ..config import load_config
 from ..core.constants import smoothing_length, sound_speed_m_s
 from ..errors import ConfigError
 from ..running import output
-from ..running.calibration import cache_key, empty_tank_config, result_path, upstream_key
+from ..running.calibration import cache_folder, cache_key, empty_tank_config, result_path, upstream_key
 from ..running.grid import GridRun, expand_grid
 from ..scene.build import build_scene
 
@@ -230,6 +230,10 @@ def main(argv=None) -> int:
             ap.error("argument --cache-dir: needs --table (it changes only what is left)")
         if not Path(a.cache_dir).is_dir():
             ap.error(f"argument --cache-dir: no such folder {a.cache_dir}")
+        if not cache_folder(a.cache_dir).is_dir() and any(Path(a.cache_dir).glob("*.json")):
+            # the calibrations are kept in CACHE/calibration/KEY.json: this folder is most likely that one
+            ap.error(f"argument --cache-dir: {a.cache_dir} holds .json files but no calibration/ folder; the cache is "
+                     f"the folder above CACHE/calibration/KEY.json (as owsc sweep --cache-dir): pass its parent")
     try:
         batches = grid_batches(a.grid)  # laid out once: project's rows follow it, one a batch
         rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done,

@@ -142,12 +142,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --count: must be >= 2, got {args.count}")
     from solver.running import output
 
-    import warp as wp
+    from solver.cli import quiet_warp
 
     from .linear_theory import control_headroom, headroom_line, linear_optimum
     from .policies import SB3Policy
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
     models = {v: SB3Policy(v) for k, v in kinds if k == "model"}
     model_env = next(iter(models.values())).env_spec if models else None
     try:

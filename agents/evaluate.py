@@ -175,9 +175,9 @@ def make_evaluation(args, parser) -> Evaluation:
 
     from .policies import ConstantDamping, SB3Policy
 
-    import warp as wp
+    from solver.cli import quiet_warp
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
     model = SB3Policy(args.policy) if args.policy not in POLICIES else None
     if model is not None:  # the run's env: what the model was trained on
         spec = model.env_spec

@@ -170,11 +170,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
     from solver.running import output
 
-    import warp as wp
+    from solver.cli import quiet_warp
 
     from .linear_theory import control_headroom, headroom_line, linear_optimum
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
     try:
         spec = env_args.resolve(args, None)
     except (OSError, ValueError) as e:

@@ -501,9 +501,9 @@ def main(argv: list[str] | None = None) -> int:
                     "window": "owsc run's power window of each case, each tank at its damping from the first "
                               "control interval on (agents/sweep.py)"}, parser)
 
-    import warp as wp
+    from solver.cli import quiet_warp
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
     order = {c.name: i for i, c in enumerate(cases)}
     sch = schema(max(c.cfg.flaps.count for c in cases))
     rows = {r["case"]: r for r in read_rows(out)}

@@ -201,9 +201,9 @@ def main(argv: list[str] | None = None) -> int:
     from solver.errors import ConfigError
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    import warp as wp
+    from solver.cli import quiet_warp
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
     if args.resume:
         # The run folder fixes what these choose; silently ignoring them would train something else than asked.
         fixed = {"CONFIG": args.config, "--algo": args.algo, "--agent-config": args.agent_config,

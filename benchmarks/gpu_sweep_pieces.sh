@@ -9,9 +9,10 @@
 #           absent or empty for the first call.
 #   GRID    e.g. configs/paper/grid.yaml; the options go to owsc sweep (e.g. --calibrate --only 'single_*';
 #           give the same ones every call: they are part of the sweep).
-# Writes to $OUT: results.parquet, results.csv, sweep.json, calibration.tgz and sweep.log. Copy the first
-# four into STORE and commit them before the next call (one on a warm machine resumes from its own folder,
-# below). The sweep runs on ${DEVICE:-cuda}. Exit codes are
+# Writes to $OUT: results.parquet, results.csv, sweep.json, calibration.tgz and sweep.log (the sweep's
+# output, Warp's module loads summed into its last line: how many modules were compiled, in what time). Copy
+# the first four into STORE and commit them before the next call (one on a warm machine resumes from its own
+# folder, below). The sweep runs on ${DEVICE:-cuda}. Exit codes are
 # owsc sweep's: 3 cases are left for the next call, 0 none are, 1 none are and some diverged (their rows
 # say how), 2 bad input, 143 stopped by the hard stop. --retry-diverged runs every diverged row again on
 # every call that has it: give it to one call, not to all.
@@ -44,9 +45,15 @@ mkdir -p "$OUT"
 if [ -f "$store/calibration.tgz" ]; then tar xzf "$store/calibration.tgz" -C "$work/cache" --skip-old-files; fi
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || true
 hard=$(python3 -c "import math; print(math.ceil(float('$budget') + 60))")
-timeout --preserve-status -k 30 -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
-  --out "$work/sweep" --cache-dir "$work/cache" --time-budget-s "$budget" "$@" 2>&1 | grep -v "^Module" > "$OUT/sweep.log"
+OWSC_WARP_LOG=info timeout --preserve-status -k 30 -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
+  --out "$work/sweep" --cache-dir "$work/cache" --time-budget-s "$budget" "$@" 2>&1 | tee "$work/call.log" | grep -v "^Module" > "$OUT/sweep.log"
 rc=${PIPESTATUS[0]}
+# Warp's line a module load becomes one summary line: what compiling the kernels cost this call (a fresh
+# machine compiles them; a warm one loads them from Warp's kernel cache)
+grep "^Module" "$work/call.log" | awk '
+  match($0, /took [0-9.]+ ms/) { ms = substr($0, RSTART + 5, RLENGTH - 8) + 0
+    if ($0 ~ /\(compiled\)/) { nc++; tc += ms } else { nk++; tk += ms } }
+  END { printf "Warp modules: %d compiled in %.1f s, %d loaded from the kernel cache in %.1f s\n", nc, tc / 1000, nk, tk / 1000 }' >> "$OUT/sweep.log"
 tail -20 "$OUT/sweep.log"
 for f in results.parquet results.csv sweep.json; do
   if [ -f "$work/sweep/$f" ]; then cp "$work/sweep/$f" "$OUT/"; fi

@@ -4,6 +4,7 @@ for another STORE is not resumed from."""
 
 import csv
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -37,6 +38,10 @@ def test_a_call_on_a_warm_machine_resumes_from_its_own_folder(tmp_path):
     assert "resuming from" in second.stdout
     assert "2 cases (1 run now, 1 from the table), 0 diverged" in (tmp_path / "out2" / "sweep.log").read_text()
     assert cases(tmp_path / "out2") == ["single_damping-0.5", "single_damping-2"]
+    # Warp's module loads are summed into one line (what the kernels' compilation cost the call), none left raw
+    log = (tmp_path / "out2" / "sweep.log").read_text()
+    summary = re.search(r"^Warp modules: (\d+) compiled in [0-9.]+ s, (\d+) loaded from the kernel cache", log, re.M)
+    assert summary and int(summary[1]) + int(summary[2]) > 0 and not re.search("^Module", log, re.M), log
     # Another STORE (empty) on the same machine starts its own sweep: nothing of WORK's is taken.
     other = tmp_path / "other_store"
     other.mkdir()

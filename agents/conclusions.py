@@ -42,7 +42,8 @@ largest value over the table's dampings; a case pairs rows of equal shape, wave 
 
 Depths and the flap's top (``flaps.hinge_height_m + flaps.length_m``) come from each condition's
 config, found as plot-sweep finds it (agents.plot_sweep.config_for). Writes ``conclusions.json`` and
-``conclusions.md`` (claim, verdict, evidence) into DIR (default: TABLE's folder), each whole. Exit codes:
+``conclusions.md`` (claim, verdict, evidence; below them the dual rows' ranges by condition, spacing and shape,
+agents.dual_ranges) into DIR (default: TABLE's folder), each whole. Exit codes:
 0 done (whatever the verdicts); 2 bad input (``owsc conclusions: error: ...``).
 """
 
@@ -361,14 +362,21 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --out: {out} is a file; give a folder")
     from solver.running import output
 
+    from . import dual_ranges
+
     ok = healthy(rows)
     results = verdicts(ok, scene_source(table))
     text = markdown(results, table, len(rows), len(rows) - len(ok))
+    layouts, spacings = dual_ranges.by_layout(ok), dual_ranges.one_wavelength(ok)
+    ranges = dual_ranges.markdown(layouts, spacings)
     out.mkdir(parents=True, exist_ok=True)
-    output.write_text(out / "conclusions.md", text)
+    output.write_text(out / "conclusions.md", text + ("\n" + ranges if ranges else ""))
     output.write_json(out / "conclusions.json", {"table": str(table), "rows": len(rows), "diverged": len(rows) - len(ok),
-                                                 "verdicts": [asdict(v) for v in results]})
+                                                 "verdicts": [asdict(v) for v in results],
+                                                 "dual_ranges": {"by_layout": layouts, "one_wavelength": spacings}})
     print(text, end="")
+    if ranges:
+        print(f"and the dual rows' ranges by condition, spacing and shape ({len(layouts)} rows) in conclusions.md")
     print(f"wrote {out / 'conclusions.md'} and conclusions.json")
     return 0
 

@@ -85,6 +85,11 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     assert grid_cost.main([str(grid), "--table", str(table)]) == 0
     out = capsys.readouterr().out
     assert "2 of 8 cases done in 0.01 GPU-hours measured" in out
+    # the batch's own line gives its measured time a tank (10 and 12 s: 11) and its ratio to the projection
+    line = next(x for x in out.splitlines() if x.startswith("single_shape-diamond "))
+    projected = next(r for r in grid_cost.project(str(grid)) if r["batch"] == "single_shape-diamond")["tank_gpu_s"]
+    assert f"measured  11.00 s ({11.0 / projected:.3f}), 2 done" in line  # main's projection: the default reference
+    assert "measured" not in next(x for x in out.splitlines() if x.startswith("single_shape-rectangular "))
     assert "1 of the 2 done diverged (owsc sweep --retry-diverged runs them again): single_damping-2_shape-diamond" in out
 
 

@@ -241,8 +241,12 @@ def main(argv=None) -> int:
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
     for r in rows:
+        measured = ""
+        if r.get("cases_done"):  # the table's own time a tank for this batch, against the projection
+            tank = r["done_gpu_s"] / r["cases_done"]
+            measured = f"  measured {tank:6.2f} s ({tank / r['tank_gpu_s']:.3f}), {r['cases_done']} done"
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
-              f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank")
+              f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank{measured}")
     cases = sum(r["cases_gpu_s"] for r in rows) / 3600
     calib = sum(r["calibration_gpu_s"] or 0.0 for r in rows) / 3600
     uncalibrated = sum(r["calibration_gpu_s"] is None for r in rows)

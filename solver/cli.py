@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import fnmatch
+import functools
 import json
 import os
 import sys
@@ -27,9 +28,13 @@ def quiet_warp() -> None:
 
     value = os.environ.get(WARP_LOG_ENV, "").strip().lower()
     if value not in ("", "warning", "info"):
-        print(f"warning: {WARP_LOG_ENV}={value!r} is neither 'info' nor 'warning': Warp logs warnings only",
-              file=sys.stderr)
+        _warn_once(f"warning: {WARP_LOG_ENV}={value!r} is neither 'info' nor 'warning': Warp logs warnings only")
     wp.config.log_level = wp.LOG_INFO if value == "info" else wp.LOG_WARNING
+
+
+@functools.cache
+def _warn_once(message: str) -> None:  # a command may set Warp's log more than once
+    print(message, file=sys.stderr)
 
 
 def resolve_device(name: str | None) -> str:

@@ -205,4 +205,5 @@ def test_warp_logs_module_loads_only_when_asked(monkeypatch, capsys, value, leve
     monkeypatch.setenv(WARP_LOG_ENV, value)
     quiet_warp()
     assert wp.config.log_level == getattr(wp, level)
-    assert (f"{WARP_LOG_ENV}='loud'" in capsys.readouterr().err) == warned
+    quiet_warp()  # a second call (resolve_device after a command's own) warns no more
+    assert capsys.readouterr().err.count(f"{WARP_LOG_ENV}='loud'") == (1 if warned else 0)

@@ -142,12 +142,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --count: must be >= 2, got {args.count}")
     from solver.running import output
 
-    from solver.cli import quiet_warp
+    from solver.warp_log import set_warp_log_level
 
     from .linear_theory import control_headroom, headroom_line, linear_optimum
     from .policies import SB3Policy
 
-    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     models = {v: SB3Policy(v) for k, v in kinds if k == "model"}
     model_env = next(iter(models.values())).env_spec if models else None
     try:

@@ -54,10 +54,10 @@ import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from .plot_sweep import _by, _spacing, config_for, healthy, read_table
+from . import dual_ranges
+from .plot_sweep import ONE_WAVELENGTH, _by, _spacing, config_for, healthy, read_table
 
 SINGLE_CF_LIMIT = 0.5  # a 2D body radiating symmetrically absorbs at most half the incident flux
-ONE_WAVELENGTH = 1.0
 # Water within this of the flap's top is level with it: WC3-4's 0.448 m stands 3 mm over the 0.445 m flap,
 # and the paper counts them as "the flap's height" (its Fig. 9), apart from WC5-6's submerged flap (Fig. 10).
 LEVEL_TOLERANCE_M = 0.01
@@ -361,8 +361,6 @@ def main(argv: list[str] | None = None) -> int:
     if out.exists() and not out.is_dir():
         parser.error(f"argument --out: {out} is a file; give a folder")
     from solver.running import output
-
-    from . import dual_ranges
 
     ok = healthy(rows)
     results = verdicts(ok, scene_source(table))

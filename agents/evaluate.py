@@ -175,9 +175,9 @@ def make_evaluation(args, parser) -> Evaluation:
 
     from .policies import ConstantDamping, SB3Policy
 
-    from solver.cli import quiet_warp
+    from solver.warp_log import set_warp_log_level
 
-    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     model = SB3Policy(args.policy) if args.policy not in POLICIES else None
     if model is not None:  # the run's env: what the model was trained on
         spec = model.env_spec

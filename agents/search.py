@@ -170,11 +170,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
     from solver.running import output
 
-    from solver.cli import quiet_warp
+    from solver.warp_log import set_warp_log_level
 
     from .linear_theory import control_headroom, headroom_line, linear_optimum
 
-    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     try:
         spec = env_args.resolve(args, None)
     except (OSError, ValueError) as e:

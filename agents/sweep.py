@@ -192,7 +192,7 @@ def clean_window(t_s, scene) -> tuple[float, float] | None:
     + T) and end by the time the first flap's reflection, sent back by the paddle (which absorbs nothing),
     returns to that flap (3 x_first / c_g; owsc_env.warm_start.clean_window_s). Over it the flaps work in
     the incident wave alone, as in an open sea; the table's window, later, holds the re-reflected waves too.
-    configs/paper gives 1-2 periods for a single flap and none for two."""
+    configs/paper gives 1-2 periods for a single flap, one for a pair at 0.68 L and none at 1 or 1.35 L."""
     from owsc_env.warm_start import clean_window_s
     from solver.flume.analysis import arrival_time_s
 
@@ -501,9 +501,9 @@ def main(argv: list[str] | None = None) -> int:
                     "window": "owsc run's power window of each case, each tank at its damping from the first "
                               "control interval on (agents/sweep.py)"}, parser)
 
-    from solver.cli import quiet_warp
+    from solver.warp_log import set_warp_log_level
 
-    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     order = {c.name: i for i, c in enumerate(cases)}
     sch = schema(max(c.cfg.flaps.count for c in cases))
     rows = {r["case"]: r for r in read_rows(out)}

@@ -201,9 +201,9 @@ def main(argv: list[str] | None = None) -> int:
     from solver.errors import ConfigError
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from solver.cli import quiet_warp
+    from solver.warp_log import set_warp_log_level
 
-    quiet_warp()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     if args.resume:
         # The run folder fixes what these choose; silently ignoring them would train something else than asked.
         fixed = {"CONFIG": args.config, "--algo": args.algo, "--agent-config": args.agent_config,

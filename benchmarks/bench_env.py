@@ -114,9 +114,9 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"argument --num-envs: comma-separated integers, got {args.num_envs!r}")
     if args.steps < 1:
         p.error(f"argument --steps: must be >= 1, got {args.steps}")
-    import warp as wp
+    from solver.warp_log import set_warp_log_level
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     res = bench(args.config, args.device, num_envs, args.control_interval_s, args.steps, args.warmup_s, args.warm_phases,
                 args.overrides, args.profile)
     print(f"{res['device']}, {res['particles_per_tank']} particles per tank, control interval {args.control_interval_s} s")

@@ -50,9 +50,9 @@ def main(argv=None) -> int:
         return 0 if all(same.values()) else 1
     if not args.out:
         p.error("give OUT.npz, or --compare A B")
-    import warp as wp
+    from solver.warp_log import set_warp_log_level
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     overrides = args.overrides if args.overrides is not None else ["flaps.count=1", "waves.height_over_dp=4.9"]
     res = episode(args.config, overrides, args.num_envs, args.steps, args.device, args.cache_dir)
     np.savez(args.out, **res)

@@ -24,13 +24,13 @@ def main(argv=None) -> int:
     p.add_argument("--device", default=None)
     args = p.parse_args(argv)
     import numpy as np
-    import warp as wp
+    from solver.warp_log import set_warp_log_level
     from PIL import Image
 
     import owsc_env
     from agents.policies import ConstantDamping
 
-    wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     env = owsc_env.OWSCEnv(args.config, overrides=args.overrides, control_interval_s=args.control_interval_s,
                            episode_s=args.steps * args.control_interval_s, nu_min=0.01, nu_max=max(100.0, args.damping),
                            warm_phases=1, device=args.device, render_mode="rgb_array")

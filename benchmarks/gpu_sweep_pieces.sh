@@ -46,14 +46,17 @@ if [ -f "$store/calibration.tgz" ]; then tar xzf "$store/calibration.tgz" -C "$w
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || true
 hard=$(python3 -c "import math; print(math.ceil(float('$budget') + 60))")
 OWSC_WARP_LOG=info timeout --preserve-status -k 30 -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
-  --out "$work/sweep" --cache-dir "$work/cache" --time-budget-s "$budget" "$@" 2>&1 | tee "$work/call.log" | grep -v "^Module" > "$OUT/sweep.log"
+  --out "$work/sweep" --cache-dir "$work/cache" --time-budget-s "$budget" "$@" 2>&1 | tee "$work/call.log" \
+  | grep -v "^Module\|^Warp [0-9.]* initialized\|^   CUDA Toolkit\|^   Devices:\|^     \"\|^   Kernel cache:\|^     /" > "$OUT/sweep.log"
 rc=${PIPESTATUS[0]}
-# Warp's line a module load becomes one summary line: what compiling the kernels cost this call (a fresh
-# machine compiles them; a warm one loads them from Warp's kernel cache)
-grep "^Module" "$work/call.log" | awk '
+# Warp's line a module load (and its start-up banner) becomes one summary line: what compiling the kernels
+# cost this call (a fresh machine compiles them; a warm one loads them from Warp's kernel cache)
+{ grep "^Module" "$work/call.log" || true; } | awk -v rc="$rc" '
   match($0, /took [0-9.]+ ms/) { ms = substr($0, RSTART + 5, RLENGTH - 8) + 0
-    if ($0 ~ /\(compiled\)/) { nc++; tc += ms } else { nk++; tk += ms } }
-  END { printf "Warp modules: %d compiled in %.1f s, %d loaded from the kernel cache in %.1f s\n", nc, tc / 1000, nk, tk / 1000 }' >> "$OUT/sweep.log"
+    if ($0 ~ /\(compiled\)/) { nc++; tc += ms } else if ($0 ~ /\(error\)/) { ne++ } else { nk++; tk += ms } }
+  END { printf "Warp modules: %d compiled in %.1f s, %d loaded from the kernel cache in %.1f s%s%s\n", nc, tc / 1000,
+               nk, tk / 1000, ne ? sprintf(", %d failed to load", ne) : "",
+               (rc == 143 || rc == 137) ? " (stopped by the hard stop: a module then loading is not counted)" : "" }' >> "$OUT/sweep.log"
 tail -20 "$OUT/sweep.log"
 for f in results.parquet results.csv sweep.json; do
   if [ -f "$work/sweep/$f" ]; then cp "$work/sweep/$f" "$OUT/"; fi

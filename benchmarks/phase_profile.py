@@ -16,6 +16,7 @@ from solver.core.kernels import bodies as kb
 from solver.core.simulator import Simulator
 from solver.running.bench import bench_config
 from solver.scene.build import build_scene
+from solver.warp_log import set_warp_log_level
 
 
 def main() -> None:
@@ -25,7 +26,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=30)
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override, as for owsc run")
     a = ap.parse_args()
-    wp.config.log_level = wp.LOG_WARNING
+    set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     sim = Simulator(build_scene(bench_config(a.particles, a.set)), a.device)
     sim.advance_steps(32)
     m, s, c, ws = sim.model, sim.state, sim.control, sim.ws

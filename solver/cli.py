@@ -8,40 +8,20 @@ from __future__ import annotations
 
 import argparse
 import fnmatch
-import functools
 import json
-import os
 import sys
 from pathlib import Path
 
 from .config import load_config, reference_table
 from .errors import ConfigError, RunStopped, SimulationDiverged
-
-
-WARP_LOG_ENV = "OWSC_WARP_LOG"  # "info": Warp logs each module load (its time, compiled or from its kernel cache)
-
-
-def quiet_warp() -> None:
-    """Warp's log at warnings only (no line a module load), unless $OWSC_WARP_LOG is ``info``: then each
-    module load is logged with its time and whether it was compiled or taken from Warp's kernel cache."""
-    import warp as wp
-
-    value = os.environ.get(WARP_LOG_ENV, "").strip().lower()
-    if value not in ("", "warning", "info"):
-        _warn_once(f"warning: {WARP_LOG_ENV}={value!r} is neither 'info' nor 'warning': Warp logs warnings only")
-    wp.config.log_level = wp.LOG_INFO if value == "info" else wp.LOG_WARNING
-
-
-@functools.cache
-def _warn_once(message: str) -> None:  # a command may set Warp's log more than once
-    print(message, file=sys.stderr)
+from .warp_log import set_warp_log_level
 
 
 def resolve_device(name: str | None) -> str:
     """cuda when present (or asked for), else cpu; a request for a missing CUDA device is an error."""
     import warp as wp
 
-    quiet_warp()
+    set_warp_log_level()
     wp.init()
     if name is None:
         return "cuda:0" if wp.is_cuda_available() else "cpu"

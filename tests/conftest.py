@@ -1,9 +1,10 @@
 """Shared helpers: CPU-sized configs and quiet Warp."""
 
-import warp as wp
 import pytest
 
-wp.config.log_level = wp.LOG_WARNING  # no module-load chatter
+from solver.warp_log import set_warp_log_level
+
+set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
 
 
 @pytest.fixture(scope="session")

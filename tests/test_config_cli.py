@@ -191,19 +191,3 @@ def test_sigterm_stops_at_a_checkpoint_and_resume_loses_nothing(tmp_path, monkey
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 143, err
     assert "checkpoint written" in err and (out / CHECKPOINT).is_file() and not (out / "summary.json").exists()
-
-
-@pytest.mark.parametrize("value, level, warned", [("", "LOG_WARNING", False), ("info", "LOG_INFO", False),
-                                                  ("INFO", "LOG_INFO", False), ("loud", "LOG_WARNING", True)])
-def test_warp_logs_module_loads_only_when_asked(monkeypatch, capsys, value, level, warned):
-    """$OWSC_WARP_LOG: Warp's module-load lines only with 'info'; any other value but 'warning' is named."""
-    import warp as wp
-
-    from solver.cli import WARP_LOG_ENV, quiet_warp
-
-    monkeypatch.setattr(wp.config, "log_level", wp.config.log_level)  # restored after the test
-    monkeypatch.setenv(WARP_LOG_ENV, value)
-    quiet_warp()
-    assert wp.config.log_level == getattr(wp, level)
-    quiet_warp()  # a second call (resolve_device after a command's own) warns no more
-    assert capsys.readouterr().err.count(f"{WARP_LOG_ENV}='loud'") == (1 if warned else 0)

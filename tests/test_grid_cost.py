@@ -88,7 +88,7 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     # the batch's own line gives its measured time a tank (10 and 12 s: 11) and its ratio to the projection
     line = next(x for x in out.splitlines() if x.startswith("single_shape-diamond "))
     projected = next(r for r in grid_cost.project(str(grid)) if r["batch"] == "single_shape-diamond")["tank_gpu_s"]
-    assert f"measured  11.00 s ({11.0 / projected:.3f}), 2 done" in line  # main's projection: the default reference
+    assert f"measured  11.00 s ({11.0 / projected:.3f}), 2 done, 1 diverged" in line  # main's: the default reference
     assert "measured" not in next(x for x in out.splitlines() if x.startswith("single_shape-rectangular "))
     assert "1 of the 2 done diverged (owsc sweep --retry-diverged runs them again): single_damping-2_shape-diamond" in out
 
@@ -127,7 +127,11 @@ def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, cap
     assert "--cache-dir: no such folder" in capsys.readouterr().err
     with pytest.raises(SystemExit):  # CACHE/calibration itself, passed for CACHE: an error, not "none cached"
         grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(path.parent)])
-    assert "holds .json files but no calibration/ folder" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "holds calibrations (KEY.json) but no calibration/ folder" in err and str(tmp_path / "cache") in err
+    # a folder of other .json files (a sweep's sweep.json) is a cache with none cached, not that mistake
+    (tmp_path / "sweep.json").write_text("{}")
+    assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path)]) == 0
 
 
 def test_a_table_from_two_cards_gets_a_ratio_for_each(tmp_path, capsys):

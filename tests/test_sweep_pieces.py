@@ -42,6 +42,7 @@ def test_a_call_on_a_warm_machine_resumes_from_its_own_folder(tmp_path):
     log = (tmp_path / "out2" / "sweep.log").read_text()
     summary = re.search(r"^Warp modules: (\d+) compiled in [0-9.]+ s, (\d+) loaded from the kernel cache", log, re.M)
     assert summary and int(summary[1]) + int(summary[2]) > 0 and not re.search("^Module", log, re.M), log
+    assert "Kernel cache" not in log  # nor Warp's start-up banner, which OWSC_WARP_LOG=info brings
     # Another STORE (empty) on the same machine starts its own sweep: nothing of WORK's is taken.
     other = tmp_path / "other_store"
     other.mkdir()

@@ -31,6 +31,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import re
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,6 +43,7 @@ from ..flume.analysis import MIN_PERIODS_JONSWAP, MIN_PERIODS_REGULAR, arrival_t
 from . import output
 
 FORMAT = "solver.calibration/1"
+KEY_HEX_DIGITS = 20  # a cache key: the first hex digits of the sha256 of what fixes the calibration
 # The scales the iteration may try: from 0.2 to the config's own cap on waves.generation_height_scale.
 SCALE_RANGE = (0.2, next(f.metadata["le"] for f in dataclasses.fields(WavesConfig) if f.name == "generation_height_scale"))
 # The run knobs that change how fast a run goes, not its wave: the calibration runs take the case's, and
@@ -114,7 +116,7 @@ def empty_tank_config(cfg: Config) -> Config:
 def cache_key(empty: Config) -> str:
     text = json.dumps({"format": FORMAT, "config": empty.to_dict(), "code": physics_fingerprint()}, sort_keys=True,
                       default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
+    return hashlib.sha256(text.encode()).hexdigest()[:KEY_HEX_DIGITS]
 
 
 def upstream_key(empty: Config) -> str:
@@ -153,6 +155,11 @@ def _stored_upstream_key(stored: dict) -> str | None:
 def cache_folder(cache_dir: str | Path | None = None) -> Path:
     """CACHE/calibration: where the calibrations are kept."""
     return Path(cache_dir or output.default_cache_dir()) / "calibration"
+
+
+def is_calibration_file(path: Path) -> bool:
+    """Whether ``path`` is named as a calibration of the cache is (KEY.json, KEY cache_key's hex digits)."""
+    return path.suffix == ".json" and re.fullmatch(f"[0-9a-f]{{{KEY_HEX_DIGITS}}}", path.stem) is not None
 
 
 def result_path(key: str, cache_dir: str | Path | None = None) -> Path:

@@ -46,7 +46,8 @@ from ..config import load_config
 from ..core.constants import smoothing_length, sound_speed_m_s
 from ..errors import ConfigError
 from ..running import output
-from ..running.calibration import cache_folder, cache_key, empty_tank_config, result_path, upstream_key
+from ..running.calibration import (cache_folder, cache_key, empty_tank_config, is_calibration_file, result_path,
+                                   upstream_key)
 from ..running.grid import GridRun, expand_grid
 from ..scene.build import build_scene
 
@@ -230,21 +231,25 @@ def main(argv=None) -> int:
             ap.error("argument --cache-dir: needs --table (it changes only what is left)")
         if not Path(a.cache_dir).is_dir():
             ap.error(f"argument --cache-dir: no such folder {a.cache_dir}")
-        if not cache_folder(a.cache_dir).is_dir() and any(Path(a.cache_dir).glob("*.json")):
-            # the calibrations are kept in CACHE/calibration/KEY.json: this folder is most likely that one
-            ap.error(f"argument --cache-dir: {a.cache_dir} holds .json files but no calibration/ folder; the cache is "
-                     f"the folder above CACHE/calibration/KEY.json (as owsc sweep --cache-dir): pass its parent")
+        if not cache_folder(a.cache_dir).is_dir() and any(map(is_calibration_file, Path(a.cache_dir).glob("*.json"))):
+            # the calibrations are kept in CACHE/calibration/KEY.json: this folder is most likely CACHE/calibration
+            ap.error(f"argument --cache-dir: {a.cache_dir} holds calibrations (KEY.json) but no calibration/ folder: "
+                     f"it is the calibrations' own folder; the cache is the one above it, "
+                     f"{Path(a.cache_dir).resolve().parent} (as owsc sweep --cache-dir)")
     try:
         batches = grid_batches(a.grid)  # laid out once: project's rows follow it, one a batch
         rows = project(a.grid, a.cfl, 0 if a.calibrated else a.calibration_runs, overrides=a.overrides, done=done,
                        sibling_calibration_runs=a.sibling_calibration_runs, batches=batches, cache_dir=a.cache_dir)
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
-    for r in rows:
+    diverged = set(table_diverged(a.table)) if done is not None else set()
+    for r, runs in zip(rows, batches.values(), strict=True):
         measured = ""
-        if r.get("cases_done"):  # the table's own time a tank for this batch, against the projection
+        if r.get("cases_done"):  # the table's own time a tank for this batch (diverged tanks too), against the projection
             tank = r["done_gpu_s"] / r["cases_done"]
-            measured = f"  measured {tank:6.2f} s ({tank / r['tank_gpu_s']:.3f}), {r['cases_done']} done"
+            stopped = sum(run.name in diverged for run in runs)
+            measured = (f"  measured {tank:6.2f} s ({tank / r['tank_gpu_s']:.3f}), {r['cases_done']} done"
+                        + (f", {stopped} diverged" if stopped else ""))
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
               f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank{measured}")
     cases = sum(r["cases_gpu_s"] for r in rows) / 3600

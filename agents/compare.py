@@ -142,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --count: must be >= 2, got {args.count}")
     from solver.running import output
 
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     from .linear_theory import control_headroom, headroom_line, linear_optimum
     from .policies import SB3Policy

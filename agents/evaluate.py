@@ -175,7 +175,7 @@ def make_evaluation(args, parser) -> Evaluation:
 
     from .policies import ConstantDamping, SB3Policy
 
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     model = SB3Policy(args.policy) if args.policy not in POLICIES else None

@@ -170,7 +170,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
     from solver.running import output
 
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     from .linear_theory import control_headroom, headroom_line, linear_optimum
 

@@ -501,7 +501,7 @@ def main(argv: list[str] | None = None) -> int:
                     "window": "owsc run's power window of each case, each tank at its damping from the first "
                               "control interval on (agents/sweep.py)"}, parser)
 
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     order = {c.name: i for i, c in enumerate(cases)}

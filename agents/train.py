@@ -201,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     from solver.errors import ConfigError
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     if args.resume:

@@ -114,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"argument --num-envs: comma-separated integers, got {args.num_envs!r}")
     if args.steps < 1:
         p.error(f"argument --steps: must be >= 1, got {args.steps}")
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     res = bench(args.config, args.device, num_envs, args.control_interval_s, args.steps, args.warmup_s, args.warm_phases,

@@ -50,7 +50,7 @@ def main(argv=None) -> int:
         return 0 if all(same.values()) else 1
     if not args.out:
         p.error("give OUT.npz, or --compare A B")
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
     overrides = args.overrides if args.overrides is not None else ["flaps.count=1", "waves.height_over_dp=4.9"]

@@ -24,7 +24,7 @@ def main(argv=None) -> int:
     p.add_argument("--device", default=None)
     args = p.parse_args(argv)
     import numpy as np
-    from solver.warp_log import set_warp_log_level
+    from solver.running.warp_log import set_warp_log_level
     from PIL import Image
 
     import owsc_env

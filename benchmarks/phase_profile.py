@@ -15,8 +15,8 @@ from solver.core import step as st
 from solver.core.kernels import bodies as kb
 from solver.core.simulator import Simulator
 from solver.running.bench import bench_config
+from solver.running.warp_log import set_warp_log_level
 from solver.scene.build import build_scene
-from solver.warp_log import set_warp_log_level
 
 
 def main() -> None:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from .config import load_config, reference_table
 from .errors import ConfigError, RunStopped, SimulationDiverged
-from .warp_log import set_warp_log_level
+from .running.warp_log import set_warp_log_level
 
 
 def resolve_device(name: str | None) -> str:

@@ -2,7 +2,7 @@
 
 import pytest
 
-from solver.warp_log import set_warp_log_level
+from solver.running.warp_log import set_warp_log_level
 
 set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
 

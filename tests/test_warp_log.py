@@ -1,4 +1,4 @@
-"""solver/warp_log.py: $OWSC_WARP_LOG sets how much Warp logs, and a value it does not know is named."""
+"""solver/running/warp_log.py: $OWSC_WARP_LOG sets how much Warp logs, and a value it does not know is named."""
 
 import pytest
 
@@ -9,7 +9,7 @@ import pytest
 def test_warp_logs_module_loads_only_when_asked(monkeypatch, capsys, value, level, warned):
     import warp as wp
 
-    from solver import warp_log
+    from solver.running import warp_log
 
     monkeypatch.setattr(wp.config, "log_level", wp.LOG_DEBUG)  # set by the call below whatever it was; restored after
     monkeypatch.setenv(warp_log.WARP_LOG_ENV, value)

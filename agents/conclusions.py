@@ -55,7 +55,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import dual_ranges
-from .plot_sweep import ONE_WAVELENGTH, _by, _spacing, config_for, healthy, read_table
+from .plot_sweep import ONE_WAVELENGTH, _by, _spacing, cases_by_spacing, config_for, healthy, read_table
 
 SINGLE_CF_LIMIT = 0.5  # a 2D body radiating symmetrically absorbs at most half the incident flux
 # Water within this of the flap's top is level with it: WC3-4's 0.448 m stands 3 mm over the 0.445 m flap,
@@ -165,23 +165,10 @@ def dual_below_two_singles(rows, scene=None) -> Verdict:
                    {"cases": len(pairs), "below": k, "max_ratio": ratio, "max_case": case})
 
 
-def _cases_by_spacing(rows, value) -> dict[tuple, dict[float, float]]:
-    """Per (shape, condition, damping) with spacing 1 L and another: {spacing: value(dual row)} (rows without a
-    spacing, or whose value is None, left out)."""
-    _, dual = _single_and_dual(rows)
-    cases = {}
-    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
-        spacings = {r["spacing_wavelengths"]: v for r in group
-                    if r["spacing_wavelengths"] is not None and (v := value(r)) is not None}
-        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
-            cases[key] = spacings
-    return cases
-
-
 def one_wavelength_worst(rows, scene=None) -> Verdict:
     paper = "A spacing of one wavelength is the worst: the flaps move in phase (section 5, 3)."
     worst = {key: min(spacings, key=spacings.get)
-             for key, spacings in _cases_by_spacing(rows, lambda r: r["power_total_w"]).items()}
+             for key, spacings in cases_by_spacing(rows, lambda r: r["power_total_w"]).items()}
     if not worst:
         return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
     tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
@@ -286,7 +273,7 @@ def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
 def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
     paper = ("Flap I and flap II differ least at a spacing of one wavelength, where the paper finds the difference "
              "not significant (section 4.2.2.1).")
-    gap = _cases_by_spacing(rows, lambda r: abs(r["power_0_w"] - r["power_1_w"]) / r["power_total_w"]
+    gap = cases_by_spacing(rows, lambda r: abs(r["power_0_w"] - r["power_1_w"]) / r["power_total_w"]
                             if r["power_total_w"] > 0 else None)  # the flaps' difference abs(P_I - P_II) / (P_I + P_II)
     if not gap:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")

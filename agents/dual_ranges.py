@@ -25,7 +25,7 @@ verdicts, so the figures quoted from them can be rerun.
 
 from __future__ import annotations
 
-from .plot_sweep import ONE_WAVELENGTH, _by
+from .plot_sweep import ONE_WAVELENGTH, _by, _key, cases_by_spacing
 
 # ratio -> its column heading in the markdown
 RATIOS = {"dual_over_single": "dual / single", "dual_over_two_singles": "dual / (2 x single)",
@@ -69,25 +69,20 @@ def by_layout(rows: list[dict]) -> list[dict]:
 
 def one_wavelength(rows: list[dict]) -> list[dict]:
     """Per (wave condition, shape) of the dual rows: ``cases``, the dampings with spacing 1 L and another (as
-    claim 5 counts them); ``one_wavelength_least``, those where the 1 L total is below every other spacing's;
-    ``over_next_least``, the range of the 1 L total over the least of the others' (None where every such least
-    is zero)."""
-    dual = [r for r in rows if r["flaps"] == 2 and r["spacing_wavelengths"] is not None]
+    claim 5 counts them: agents.plot_sweep.cases_by_spacing); ``one_wavelength_least``, those where the 1 L
+    total is below every other spacing's; ``over_next_least``, the range of the 1 L total over the least of the
+    others' (None where every such least is zero)."""
+    by_shape: dict[tuple, list[dict[float, float]]] = {}
+    for (shape, wc, _), total in cases_by_spacing(rows, lambda r: r["power_total_w"]).items():
+        by_shape.setdefault((wc, shape), []).append(total)
     out = []
-    for (wc, shape), group in _by(dual, "wave_condition", "shape").items():
-        cases, least, ratios = 0, 0, []
-        for _, at_damping in _by(group, "damping").items():
-            total = {r["spacing_wavelengths"]: r["power_total_w"] for r in at_damping}
-            others = [v for s, v in total.items() if s != ONE_WAVELENGTH]
-            if ONE_WAVELENGTH not in total or not others:
-                continue
-            cases += 1
-            least += total[ONE_WAVELENGTH] < min(others)
-            if (ratio := _ratio(total[ONE_WAVELENGTH], min(others))) is not None:
-                ratios.append(ratio)
-        if cases:
-            out.append({"wave_condition": wc, "shape": shape, "cases": cases, "one_wavelength_least": least,
-                        "over_next_least": [min(ratios), max(ratios)] if ratios else None})
+    for wc, shape in sorted(by_shape, key=lambda k: [_key(v) for v in k]):
+        totals = by_shape[(wc, shape)]
+        least = [min(v for s, v in t.items() if s != ONE_WAVELENGTH) for t in totals]
+        ratios = [r for t, m in zip(totals, least) if (r := _ratio(t[ONE_WAVELENGTH], m)) is not None]
+        out.append({"wave_condition": wc, "shape": shape, "cases": len(totals),
+                    "one_wavelength_least": sum(t[ONE_WAVELENGTH] < m for t, m in zip(totals, least)),
+                    "over_next_least": [min(ratios), max(ratios)] if ratios else None})
     return out
 
 

@@ -96,6 +96,19 @@ def _by(rows: list[dict], *keys) -> dict[tuple, list[dict]]:
     return {k: sorted(out[k], key=lambda r: r["damping"]) for k in sorted(out, key=lambda k: [_key(v) for v in k])}
 
 
+def cases_by_spacing(rows: list[dict], value) -> dict[tuple, dict[float, float]]:
+    """Per (shape, condition, damping) of the dual rows with spacing 1 L and another: {spacing: value(dual row)}
+    (rows without a spacing, or whose value is None, left out): the cases of the claims on spacings."""
+    dual = [r for r in rows if r["flaps"] == 2]
+    cases = {}
+    for key, group in _by(dual, "shape", "wave_condition", "damping").items():
+        spacings = {r["spacing_wavelengths"]: v for r in group
+                    if r["spacing_wavelengths"] is not None and (v := value(r)) is not None}
+        if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
+            cases[key] = spacings
+    return cases
+
+
 def _style(shape: str) -> dict:
     i = SHAPES.index(shape) if shape in SHAPES else len(SHAPES) + sum(map(ord, shape)) % 4
     return {"color": f"C{i}", "marker": MARKERS[i]}

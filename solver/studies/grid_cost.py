@@ -242,7 +242,7 @@ def main(argv=None) -> int:
                        sibling_calibration_runs=a.sibling_calibration_runs, batches=batches, cache_dir=a.cache_dir)
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
-    diverged = set(table_diverged(a.table)) if done is not None else set()
+    diverged = table_diverged(a.table) if done is not None else []  # read once: each batch's line and the summary
     for r, runs in zip(rows, batches.values(), strict=True):
         measured = ""
         if r.get("cases_done"):  # the table's own time a tank for this batch (diverged tanks too), against the projection
@@ -283,7 +283,6 @@ def main(argv=None) -> int:
             to_make = [r["batch"] for r in rows if r["calibration_left"]]
             print(f"calibrations still to make for the cases left, by {a.cache_dir}: {len(to_make)}"
                   + (" (" + ", ".join(to_make[:6]) + (", ..." if len(to_make) > 6 else "") + ")" if to_make else ""))
-        diverged = table_diverged(a.table)
         if diverged:
             print(f"{len(diverged)} of the {n_done} done diverged (owsc sweep --retry-diverged runs them again): "
                   + ", ".join(diverged[:6]) + (", ..." if len(diverged) > 6 else ""))

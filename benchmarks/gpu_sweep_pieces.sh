@@ -10,7 +10,8 @@
 #   GRID    e.g. configs/paper/grid.yaml; the options go to owsc sweep (e.g. --calibrate --only 'single_*';
 #           give the same ones every call: they are part of the sweep).
 # Writes to $OUT: results.parquet, results.csv, sweep.json, calibration.tgz and sweep.log (the sweep's
-# output, Warp's module loads summed into its last line: how many modules were compiled, in what time). Copy
+# output, Warp's module loads summed into its last line: how many modules were compiled, in what time), and
+# warp_kernels.tgz where a module was compiled (below). Copy
 # the first four into STORE and commit them before the next call (one on a warm machine resumes from its own
 # folder, below). The sweep runs on ${DEVICE:-cuda}. Exit codes are
 # owsc sweep's: 3 cases are left for the next call, 0 none are, 1 none are and some diverged (their rows
@@ -20,6 +21,11 @@
 # default /tmp/sweep_pieces) where it was made for the same STORE, GRID and options and holds every case
 # STORE holds: a call made before the last one's files were copied into STORE repeats none of its cases.
 # STORE's calibrations join the cache either way (those already there are kept).
+# Warp's kernel cache is KERNELS (default /tmp/warp_kernels, outside WORK so that a new sweep keeps it):
+# KERNELS_IN, a warp_kernels.tgz of an earlier call (another machine's), seeds it, and a call that had to
+# compile a module returns the cache as $OUT/warp_kernels.tgz, so a fresh machine given it compiles nothing
+# (a module whose source or Warp version differs is compiled as before). Keep it beside the checkout's
+# machine files (e.g. .gpu/warp_kernels.tgz, not committed: it is built code) and carry it to the next machine.
 # A hard stop 60 s after the budget (SIGTERM: the sweep stops at the end of its control interval; SIGKILL 30 s
 # later) keeps the call inside its limit; a batch stopped that way resumes from its checkpoint in the next
 # call on the same warm machine, and runs again from its start on a fresh one.
@@ -27,6 +33,7 @@ set -uo pipefail
 store=${1:?STORE folder}; grid=${2:?GRID file}; budget=${3:?BUDGET_S}; shift 3
 export PYTHONUNBUFFERED=1
 work=${WORK:-/tmp/sweep_pieces}
+export WARP_CACHE_PATH=${KERNELS:-/tmp/warp_kernels}
 case $budget in ''|*[!0-9.]*|*.*.*) echo "BUDGET_S must be a number of seconds, got '$budget'" >&2; exit 2;; esac
 origin=$(printf '%s\n' "$store" "$grid" "$@")
 # The cases of a sweep folder's results.csv, one a line, sorted (none where it has no table).
@@ -43,6 +50,14 @@ else
 fi
 mkdir -p "$OUT"
 if [ -f "$store/calibration.tgz" ]; then tar xzf "$store/calibration.tgz" -C "$work/cache" --skip-old-files; fi
+mkdir -p "$WARP_CACHE_PATH"
+if [ -n "${KERNELS_IN:-}" ]; then  # a cache that fails to unpack costs only the compilation it would have saved
+  if [ -f "$KERNELS_IN" ] && tar xzf "$KERNELS_IN" -C "$WARP_CACHE_PATH" --skip-old-files; then
+    echo "Warp's kernel cache seeded from $KERNELS_IN"
+  else
+    echo "warning: KERNELS_IN $KERNELS_IN could not be unpacked; Warp compiles what its cache lacks" >&2
+  fi
+fi
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>/dev/null || true
 hard=$(python3 -c "import math; print(math.ceil(float('$budget') + 60))")
 OWSC_WARP_LOG=info timeout --preserve-status -k 30 -s TERM "$hard" python3 -m agents.cli sweep "$grid" --device "${DEVICE:-cuda}" --no-progress \
@@ -51,16 +66,18 @@ OWSC_WARP_LOG=info timeout --preserve-status -k 30 -s TERM "$hard" python3 -m ag
 rc=${PIPESTATUS[0]}
 # Warp's line a module load (and its start-up banner) becomes one summary line: what compiling the kernels
 # cost this call (a fresh machine compiles them; a warm one loads them from Warp's kernel cache)
-{ grep "^Module" "$work/call.log" || true; } | awk -v rc="$rc" '
+modules=$({ grep "^Module" "$work/call.log" || true; } | awk -v rc="$rc" '
   match($0, /took [0-9.]+ ms/) { ms = substr($0, RSTART + 5, RLENGTH - 8) + 0
     if ($0 ~ /\(compiled\)/) { nc++; tc += ms } else if ($0 ~ /\(error\)/) { ne++ } else { nk++; tk += ms } }
   END { printf "Warp modules: %d compiled in %.1f s, %d loaded from the kernel cache in %.1f s%s%s\n", nc, tc / 1000,
                nk, tk / 1000, ne ? sprintf(", %d failed to load", ne) : "",
-               (rc == 143 || rc == 137) ? " (stopped by the hard stop: a module then loading is not counted)" : "" }' >> "$OUT/sweep.log"
+               (rc == 143 || rc == 137) ? " (stopped by the hard stop: a module then loading is not counted)" : "" }')
+echo "$modules" >> "$OUT/sweep.log"
 tail -20 "$OUT/sweep.log"
 for f in results.parquet results.csv sweep.json; do
   if [ -f "$work/sweep/$f" ]; then cp "$work/sweep/$f" "$OUT/"; fi
 done
 if [ -d "$work/cache/calibration" ]; then tar czf "$OUT/calibration.tgz" -C "$work/cache" calibration; fi
+case $modules in "Warp modules: 0 compiled"*) ;; *) tar czf "$OUT/warp_kernels.tgz" -C "$WARP_CACHE_PATH" . ;; esac  # the cache gained a module
 echo "owsc sweep exit $rc"
 exit "$rc"

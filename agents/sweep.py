@@ -76,7 +76,8 @@ name and renamed). The warm-up before a batch's first interval is not checkpoint
 batch it was written for, on the same kind of device: rerun with the same ``--max-tanks``; checkpoints
 whose cases are all in the table are removed when a sweep ends. ``--time-budget-s S`` (local backend) starts
 no batch that would end past S s of wall time by the rate of the batches before it (agents.sweep_budget),
-so that a device call of fixed length ends between batches; the same command runs the rest. Exit codes: 0 done,
+but runs the next one in grid order that fits, so that a device call of fixed length ends between batches
+and wastes little of its length; the same command runs the rest. Exit codes: 0 done,
 1 a case diverged (its row says how), 2 bad input (``owsc sweep: error: ...`` naming the cause), 3 cases left
 by the time budget, 128 + N stopped by signal N.
 """
@@ -370,15 +371,16 @@ def run_layout_batch(batch: list[Case], group: list[Case], settings: dict, stop=
 
 def local_batches(work, settings: dict, stop, budget=None, left: list | None = None):
     """The rows of each (batch, group) of ``work`` in turn, run here (run_layout_batch). With ``budget``
-    (agents.sweep_budget.TimeBudget), stops before the first batch that would end past it and puts it and
-    the rest in ``left``."""
+    (agents.sweep_budget.TimeBudget), a batch that would end past it is put in ``left`` and the next one that
+    fits runs instead (first fit: a smaller batch, one with its calibration made, fills the time a larger one
+    would overrun), so the budget ends with every batch left too large for the time left."""
     if budget is not None and left is None:
         raise ValueError("local_batches: a budget needs a list for the batches it leaves")
-    for k, (batch, group) in enumerate(work):
+    for batch, group in work:
         estimate = budget.estimate(batch, group) if budget is not None else None
         if estimate is not None and not budget.fits(estimate):
-            left.extend(work[k:])
-            return
+            left.append((batch, group))
+            continue
         rows = run_layout_batch(batch, group, settings, stop)
         if estimate is not None:
             budget.ran(estimate)
@@ -415,7 +417,8 @@ def _parser() -> argparse.ArgumentParser:
                         "control interval) so a killed sweep resumes it where it was")
     p.add_argument("--time-budget-s", type=float, default=None, metavar="S",
                    help="local backend: start no batch that would end past S s of this sweep's wall time, by the rate "
-                        "of its batches so far (the first always starts); exit 3 with the cases left")
+                        "of its batches so far (the first always starts), but the next that fits; exit 3 with the "
+                        "cases left")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--retry-diverged", action="store_true",
                    help="run the chosen cases whose rows in the table diverged again (e.g. after a fix); "
@@ -574,7 +577,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(excluded)} cases excluded fluid particles (checks.max_excluded_fraction), at most {excluded[most]} "
               f"({most}); the table's excluded_particles column has each")
     if waiting:
-        print(f"owsc sweep: the next batch would end past --time-budget-s {args.time_budget_s:g} s "
+        print(f"owsc sweep: no batch left would end within --time-budget-s {args.time_budget_s:g} s "
               f"({budget.elapsed_s():.0f} s so far): {waiting} cases in {len(left)} batch{'es' * (len(left) != 1)} left; "
               f"resume: {command}",
               file=sys.stderr)

@@ -6,7 +6,9 @@ these scenes), plus, where its layout's wave calibration is neither cached nor m
 that calibration's runs of the empty tank, each weighted by the measured ratio of a run alone to a tank in a
 batch (grid_cost's reference case). The sweep's rate is its wall seconds so far over the work of the
 batches it ran; the next batch starts only if now + its work x that rate stays within the budget. The first
-batch always starts (nothing is measured yet), so a budget shorter than one batch runs one batch.
+batch always starts (nothing is measured yet), so a budget shorter than one batch runs one batch. A batch
+that does not fit is left for the next sweep and the sweep goes on to the next that does
+(agents.sweep.local_batches).
 
 This is what fills a device call of fixed length with whole batches: a batch stopped by the call's end
 would leave a checkpoint behind on a machine that is then given back.

@@ -291,6 +291,23 @@ def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp
     assert [r["case"] for r in rows(out)] == CASES
 
 
+def test_time_budget_runs_a_later_batch_that_fits_in_place_of_one_that_does_not(monkeypatch):
+    """First fit: a batch too long for the time left is left for the next sweep, and a later one that fits runs
+    (local_batches with a budget of fixed answers: no solver run)."""
+    ran = []
+    monkeypatch.setattr(sweep, "run_layout_batch", lambda batch, group, settings, stop: ran.append(batch) or batch)
+
+    class Budget:  # fits whatever is under 10 units of work
+        estimate = staticmethod(lambda batch, group: len(batch))
+        fits = staticmethod(lambda work: work < 10)
+        ran = staticmethod(lambda work: None)
+
+    work = [(["a"] * 3, "g1"), (["b"] * 20, "g2"), (["c"] * 2, "g3"), (["d"] * 11, "g4")]
+    left = []
+    assert list(sweep.local_batches(work, {}, None, Budget(), left)) == [["a"] * 3, ["c"] * 2]
+    assert ran == [["a"] * 3, ["c"] * 2] and left == [work[1], work[3]]
+
+
 def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
     """The budget's estimate of a batch: tanks x particles x sound-bound steps, and, where the layout's
     calibration is neither cached nor made in this sweep, its two empty-tank runs on top."""

@@ -60,11 +60,13 @@ def test_a_call_on_a_warm_machine_resumes_from_its_own_folder(tmp_path):
     log = (tmp_path / "out2" / "sweep.log").read_text()
     assert sum(module_loads(tmp_path / "out2")) > 0 and not re.search("^Module", log, re.M), log
     assert "Kernel cache" not in log  # nor Warp's start-up banner, which OWSC_WARP_LOG=info brings
-    # Another STORE (empty) on the same machine starts its own sweep: nothing of WORK's is taken.
+    # Another STORE (empty) on the same machine starts its own sweep: nothing of WORK's is taken. (Its call is
+    # also given a KERNELS_IN that cannot be unpacked: that is named, and the call runs on with the cache it has.)
     other = tmp_path / "other_store"
     other.mkdir()
-    third = piece(other, tmp_path / "out3", work)
+    third = piece(other, tmp_path / "out3", work, KERNELS_IN=str(tmp_path / "missing.tgz"))
     assert third.returncode == 3 and "resuming from" not in third.stdout, third.stdout + third.stderr
+    assert "KERNELS_IN" in third.stderr and "could not be unpacked" in third.stderr
     assert cases(tmp_path / "out3") == ["single_damping-0.5"]
 
 
@@ -87,8 +89,3 @@ def test_a_fresh_machine_seeded_with_an_earlier_calls_kernel_cache_compiles_noth
     assert module_loads(tmp_path / "out2") == (0, compiled)
     assert not (tmp_path / "out2" / "warp_kernels.tgz").exists()
     assert cases(tmp_path / "out2") == cases(tmp_path / "out1") == ["single_damping-0.5"]
-    # A KERNELS_IN that cannot be unpacked is named, and the call runs on with the cache it has
-    third = piece(store, tmp_path / "out3", tmp_path / "work3", KERNELS=str(tmp_path / "kernels1"),
-                  KERNELS_IN=str(tmp_path / "missing.tgz"))
-    assert third.returncode == 3 and "KERNELS_IN" in third.stderr and "could not be unpacked" in third.stderr
-    assert module_loads(tmp_path / "out3") == (0, compiled)

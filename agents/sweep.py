@@ -193,7 +193,8 @@ def clean_window(t_s, scene) -> tuple[float, float] | None:
     + T) and end by the time the first flap's reflection, sent back by the paddle (which absorbs nothing),
     returns to that flap (3 x_first / c_g; owsc_env.warm_start.clean_window_s). Over it the flaps work in
     the incident wave alone, as in an open sea; the table's window, later, holds the re-reflected waves too.
-    configs/paper gives 1-2 periods for a single flap, one for a pair at 0.68 L and none at 1 or 1.35 L."""
+    configs/paper gives 1-2 periods for a single flap, one for a pair at 0.68 L at WC1-3 (none at WC4, whose
+    clean span is one period to within milliseconds) and none at 1 or 1.35 L."""
     from owsc_env.warm_start import clean_window_s
     from solver.flume.analysis import arrival_time_s
 

@@ -95,13 +95,14 @@ def _check(args, parser) -> None:
 
 
 def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) -> tuple[np.ndarray, list[float]]:
-    """Mean power per flap (W/m) over the whole periods that end at the last sample, and that window (s).
-    ``t_s`` starts at 0 with ``energy_j`` (samples, flaps) the energy absorbed since then."""
+    """Mean power per flap (W/m) over the whole periods that end at the last sample, and that window (s);
+    (None, []) where the samples hold no whole period. ``t_s`` starts at 0 with ``energy_j`` (samples, flaps)
+    the energy absorbed since then."""
     from solver.bodies.flap_power import window_mean_power
 
     n = math.floor(t_s[-1] / period_s + 1e-9)
     if n < 1:
-        return np.full(energy_j.shape[1], np.nan), []
+        return None, []
     t0 = t_s[-1] - n * period_s
     return window_mean_power(t_s, energy_j, t0, t_s[-1]), [float(t0), float(t_s[-1])]
 
@@ -149,7 +150,8 @@ def run_episode(env, policy, seed: int | None, episode: int, stop=None) -> tuple
     flux = u.tanks.flux_w_m
     summary = {"episode": episode, "warm_phase": phase, "steps": steps, "solver_steps": solver_steps,
                "episode_s": float(t_arr[-1]), "energy_j": e_arr[-1].tolist(), "power_window_s": window,
-               "mean_power_w": power.tolist(), "capture_factor": float(np.sum(power) / flux) if window else None,
+               "mean_power_w": power.tolist() if window else None,
+               "capture_factor": float(np.sum(power) / flux) if window else None,
                "capture_factor_episode": reward_sum * u.tanks.control_interval_s / t_arr[-1],
                "wall_time_s": wall, "diverged": diverged, "divergence": divergence}
     return rows, summary
@@ -178,7 +180,10 @@ def make_evaluation(args, parser) -> Evaluation:
     from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
-    model = SB3Policy(args.policy) if args.policy not in POLICIES else None
+    try:
+        model = SB3Policy(args.policy) if args.policy not in POLICIES else None
+    except FileNotFoundError as e:
+        parser.error(f"argument --policy: {e}; or one of {', '.join(POLICIES)}")
     if model is not None:  # the run's env: what the model was trained on
         spec = model.env_spec
         overrides, env_kw = list(spec["overrides"]) + list(args.overrides), dict(spec["args"])
@@ -203,6 +208,12 @@ def make_evaluation(args, parser) -> Evaluation:
     except ValueError as e:
         parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
     notes = [str(w.message) for w in caught]
+    tanks = env.unwrapped.tanks
+    episode_s = tanks.max_steps * tanks.control_interval_s  # whole control intervals
+    if episode_s < tanks.scene.period_s * (1 - 1e-9):
+        notes.append(f"an episode of {episode_s:g} s holds no whole wave period ({tanks.scene.period_s:g} s): its mean "
+                     f"power and capture factor over whole periods are not given, only capture_factor_episode "
+                     f"(the mean reward)")
     if model is not None:
         try:
             model.check_env(env)

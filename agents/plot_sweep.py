@@ -70,7 +70,33 @@ def read_table(path: Path) -> list[dict]:
     missing = [c for c in schema(1).names if c not in table.column_names and c not in OPTIONAL_COLUMNS]
     if missing:
         raise ValueError(f"{path} is not an owsc sweep table: it lacks the columns {', '.join(missing)}")
-    return [{**dict.fromkeys(OPTIONAL_COLUMNS), **r} for r in table.to_pylist()]
+    if table.num_rows == 0:
+        raise ValueError(f"{path} holds no rows")
+    flaps = sum(1 for c in table.column_names if re.fullmatch(r"power_\d+_w", c))
+    for field in schema(max(flaps, 1)):
+        if field.name in table.column_names and not _holds(table.schema.field(field.name).type, field.type):
+            raise ValueError(f"{path}: column {field.name} holds {table.schema.field(field.name).type} values; "
+                             f"a sweep table's are {field.type}")
+    rows = table.to_pylist()
+    for r in rows:
+        bad = [k for k, v in r.items() if isinstance(v, float) and not np.isfinite(v)]
+        if bad:  # a sweep writes a case that failed as a diverged row with null numbers and its cause
+            raise ValueError(f"{path}: case {r['case']}: {bad[0]} is {r[bad[0]]}, which no sweep writes")
+    return [{**dict.fromkeys(OPTIONAL_COLUMNS), **r} for r in rows]
+
+
+def _holds(actual, expected) -> bool:
+    """Whether a column of pyarrow type ``actual`` can hold a sweep table's ``expected`` values (a CSV's
+    integers for its floats; an all-empty column's nulls for any)."""
+    import pyarrow.types as t
+
+    if t.is_null(actual) or actual == expected:
+        return True
+    if t.is_floating(expected):
+        return t.is_floating(actual) or t.is_integer(actual)
+    if t.is_integer(expected):
+        return t.is_integer(actual)
+    return False
 
 
 def healthy(rows: list[dict]) -> list[dict]:

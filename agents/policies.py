@@ -72,6 +72,9 @@ class SB3Policy:
 
         run = read_config(path)
         self.path = model_file(path)
+        if not self.path.is_file():  # else SB3 looks for PATH.zip and names that
+            raise FileNotFoundError(f"{path}: the run folder holds no model {self.path.name} (has its training "
+                                    f"command finished?)")
         self.env_spec = run["env"]
         self.model = algo_class(run["agent"]["algo"]).load(self.path, device=device)
         self.normalizer = None

@@ -61,9 +61,14 @@ def test_evaluate_writes_timeseries_and_summary(tmp_path, cache, capsys):
         assert ep["energy_j"][0] == pytest.approx(energy, rel=1e-9)
         assert ep["capture_factor_episode"] == pytest.approx(
             sum(float(r["reward"]) for r in ep_rows) / 4, rel=1e-12)
-        assert ep["capture_factor"] is None and ep["power_window_s"] == []  # 0.1 s holds no whole 0.8 s period
+        # 0.1 s holds no whole 0.8 s period: no power over whole periods (null, not NaN), and a warning says so
+        assert ep["capture_factor"] is None and ep["mean_power_w"] is None and ep["power_window_s"] == []
+    assert summary["mean_power_w"] is None and summary["capture_factor"] is None
+    json.loads((out / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"{c} in summary.json"))
     assert summary["config"]["flaps"]["count"] == 1 and summary["env"]["episode_s"] == 0.1
-    assert "P_mean" in capsys.readouterr().out
+    captured = capsys.readouterr()
+    assert "P_mean" in captured.out and "nan" not in captured.out
+    assert "holds no whole wave period (0.8 s)" in captured.err and any("no whole wave period" in w for w in summary["warnings"])
 
 
 def test_evaluate_power_over_whole_periods(tmp_path, cache):
@@ -93,6 +98,22 @@ def test_evaluate_bad_input_exits_2_naming_the_argument(argv, name, capsys):
     with pytest.raises(SystemExit) as e:
         evaluate_main([TINY, "--device", "cpu", *argv])
     assert e.value.code == 2 and name in capsys.readouterr().err
+
+
+def test_evaluate_policy_folder_that_holds_no_model_is_named(tmp_path, capsys):
+    """A folder that is not an owsc train run, and a run folder whose model was never written: exit 2 naming
+    --policy and the file missing (not SB3's guess at PATH.zip.zip), before any env is built."""
+    (tmp_path / "not_a_run").mkdir()
+    run = tmp_path / "unfinished"
+    run.mkdir()
+    (run / "config.yaml").write_text("env: {config: configs/tiny/single_flap.yaml, overrides: [], args: {}}\n"
+                                     "agent: {algo: ppo}\n")
+    for folder, expected in ((tmp_path / "not_a_run", "is not an owsc train run folder"),
+                             (run, "the run folder holds no model model.zip")):
+        with pytest.raises(SystemExit) as e:
+            evaluate_main([TINY, "--device", "cpu", "--policy", str(folder)])
+        err = capsys.readouterr().err
+        assert e.value.code == 2 and "argument --policy: " in err and expected in err and ".zip.zip" not in err, err
 
 
 def test_evaluate_refuses_a_used_out_folder(tmp_path, cache, capsys):

@@ -129,3 +129,26 @@ def test_bad_input_exits_2_naming_the_file(tmp_path, capsys):
         assert e.value.code == 2
         err = capsys.readouterr().err
         assert "owsc plot-sweep: error: " in err and expected in err, err
+
+
+def test_a_table_no_sweep_writes_is_refused_by_both_commands(tmp_path, capsys):
+    """An empty table, a column of the wrong type, a NaN where a sweep writes a number or null: plot-sweep and
+    conclusions (which read tables alike) exit 2 naming the file and the fault, drawing and concluding nothing."""
+    empty = tmp_path / "empty.parquet"
+    pq.write_table(pa.Table.from_pylist([row("a", [1.0])]).slice(0, 0), empty)
+    worded = tmp_path / "worded.csv"  # a CSV whose diverged column says "no": every row would count as diverged
+    good = pa.Table.from_pylist([row("a", [1.0]), row("b", [2.0], damping=20.0)])
+    import pyarrow.csv as pacsv
+
+    pacsv.write_csv(good.set_column(good.schema.get_field_index("diverged"), "diverged", pa.array(["no", "no"])), worded)
+    nan_power = write(tmp_path / "nan", [row("a", [1.0]), row("b", [float("nan")], damping=20.0)])
+    for table, expected in ((empty, f"{empty} holds no rows"),
+                            (worded, f"{worded}: column diverged holds string values; a sweep table's are bool"),
+                            (nan_power, f"{nan_power}: case b: power_total_w is nan, which no sweep writes")):
+        for command in ("plot-sweep", "conclusions"):
+            with pytest.raises(SystemExit) as e:
+                cli.main([command, str(table), "--out", str(tmp_path / "out")])
+            assert e.value.code == 2
+            err = capsys.readouterr().err
+            assert f"owsc {command}: error: " in err and expected in err, err
+    assert not (tmp_path / "out").exists()

@@ -33,8 +33,15 @@ def load_flap_config(config, overrides, tanks: int):
     return cfg
 
 
+def as_number(name: str, value) -> float:
+    """``value`` as a float; ValueError naming ``name`` where it is no number (a string, None, a bool)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    return float(value)
+
+
 def _positive(name: str, value) -> float:
-    v = float(value)
+    v = as_number(name, value)
     if not (math.isfinite(v) and v > 0):
         raise ValueError(f"{name} must be finite and > 0 s, got {value!r}")
     return v
@@ -51,11 +58,15 @@ class TankBatch:
         self.episode_s = _positive("episode_s", episode_s)
         if self.control_interval_s > self.episode_s * (1 + 1e-12):
             raise ValueError(f"control_interval_s ({control_interval_s} s) must not exceed episode_s ({episode_s} s)")
-        if int(warm_phases) != warm_phases or warm_phases < 1:
+        phases = as_number("warm_phases", warm_phases)
+        if not math.isfinite(phases) or int(phases) != phases or phases < 1:
             raise ValueError(f"warm_phases must be an integer >= 1, got {warm_phases!r}")
+        overrides = () if overrides is None else overrides
+        if not isinstance(overrides, (list, tuple)) or not all(isinstance(o, str) for o in overrides):
+            raise ValueError(f"overrides must be a list of 'KEY=VALUE' strings, got {overrides!r}")
         # Whole control intervals; a remainder of episode_s adds one more interval.
         self.max_steps = math.ceil(self.episode_s / self.control_interval_s - 1e-9)
-        self.damping_map = DampingMap(float(nu_min), float(nu_max), damping_map)
+        self.damping_map = DampingMap(as_number("nu_min", nu_min), as_number("nu_max", nu_max), damping_map)
         if self.damping_map.nu_max > PTO_DAMPING_MAX:
             raise ValueError(f"nu_max must not exceed the solver's {PTO_DAMPING_MAX:g} N m s/rad per m, got {nu_max!r}")
 
@@ -71,7 +82,7 @@ class TankBatch:
         self.gauges_x_m = sorted(x for x in scene.gauges_x_m if x < min(scene.flaps_x_m))[:3]
         self.gauges = WaveGauges(self.sim, [x0 + x for x in self.gauges_x_m])  # still water at t = 0
         self.obs_layout = ObservationLayout(self.n_flaps, len(self.gauges_x_m), scene.period_s, scene.height_m,
-                                            float(angle_scale_rad), bool(wave_phase_obs))
+                                            as_number("angle_scale_rad", angle_scale_rad), bool(wave_phase_obs))
         self.flux_w_m = scene.energy_flux_w_m
         self.warmup_s = warm_start.warmup_time_s(scene) if warmup_s is None else _positive("warmup_s", warmup_s)
         self.clean_window_s = warm_start.clean_window_s(scene, self.warmup_s)

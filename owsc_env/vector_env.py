@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .tanks import TankBatch
+from .tanks import TankBatch, as_number
 
 
 class OWSCVectorEnv(VectorEnv):
@@ -36,7 +38,8 @@ class OWSCVectorEnv(VectorEnv):
                  episode_s: float = 20.0, nu_min: float = 1.0, nu_max: float = 100.0, damping_map: str = "log",
                  warm_phases: int = 8, warmup_s: float | None = None, cache_dir=None, wave_phase_obs: bool = False,
                  angle_scale_rad: float = 0.5, device: str | None = None, render_mode: str | None = None):
-        if int(num_envs) != num_envs or num_envs < 1:
+        count = as_number("num_envs", num_envs)
+        if not math.isfinite(count) or int(count) != count or count < 1:
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
         if render_mode is not None:
             raise ValueError(f"render_mode: OWSCVectorEnv does not render (use OWSCEnv), got {render_mode!r}")

@@ -235,6 +235,12 @@ def test_clean_window_warning(cache):
     (dict(nu_min=0.0), "nu_min"),
     (dict(nu_max=0.05), "nu_max"),
     (dict(warm_phases=0), "warm_phases"),
+    (dict(warm_phases=float("nan")), "warm_phases must be an integer"),
+    (dict(control_interval_s="abc"), "control_interval_s must be a number, got 'abc'"),
+    (dict(episode_s=None), "episode_s must be a number, got None"),
+    (dict(nu_min="abc"), "nu_min must be a number"),
+    (dict(angle_scale_rad="x"), "angle_scale_rad must be a number"),
+    (dict(overrides="pto.damping=1"), "overrides must be a list of 'KEY=VALUE' strings"),
 ])
 def test_bad_arguments_name_the_argument(cache, kw, match):
     with pytest.raises(ValueError, match=match):

@@ -78,6 +78,8 @@ def test_bad_actions_name_the_actions(cache):
         envs.step(np.full((1, 1), np.nan))
     with pytest.raises(ValueError, match="num_envs"):
         make(cache, 0)
+    with pytest.raises(ValueError, match="num_envs must be a number, got 'four'"):
+        make(cache, "four")
 
 
 def test_vector_api_four_tanks_and_own_phases(cache):

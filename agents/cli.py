@@ -34,7 +34,7 @@ def main(argv: list[str] | None = None) -> int:
               "owsc sweep GRID [--only PATTERN ...] ...: a case grid through the env, batched by layout, one table (owsc sweep -h)\n"
               "owsc plot-sweep TABLE [--compare TABLE2] ...: the paper's figures from a sweep table (owsc plot-sweep -h)\n"
               "owsc conclusions TABLE ...: the paper's conclusions tested one by one on a sweep table (owsc conclusions -h)\n")
-    return solver_main(argv)
+    return solver_main(argv, other_commands=tuple(AGENT_COMMANDS))  # an unknown command is told all of them
 
 
 if __name__ == "__main__":

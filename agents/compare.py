@@ -49,20 +49,56 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _damping(spec: str, name: str, text: str) -> float:
+    """The damping ``name`` of a spec: a finite number >= 0 (N m s/rad per m); ValueError naming the spec."""
+    try:
+        nu = float(text)
+    except ValueError:
+        raise ValueError(f"{spec!r}: {name} must be a damping (a number, N m s/rad per m), got {text!r}") from None
+    if not (math.isfinite(nu) and nu >= 0):
+        raise ValueError(f"{spec!r}: {name} must be a finite damping >= 0 (N m s/rad per m), got {text}")
+    return nu
+
+
 def parse_spec(spec: str):
-    """(kind, value): kind in best-constant, best-switched, linear-optimum, constant, switched, model."""
+    """(kind, value): kind in best-constant, best-switched, linear-optimum, constant, switched, model.
+    ValueError naming the spec where it is none of them or a damping in it is not a finite number >= 0
+    (whether it lies in the env's range is checked once the env arguments are known: check_specs)."""
     if spec in SEARCH_SPECS or spec == "linear-optimum":
         return spec, None
     head, _, rest = spec.partition(":")
-    if head == "constant" and rest:
-        return "constant", float(rest)
-    if head == "switched" and rest.count(":") == 1:
+    if head == "constant":
+        if not rest or ":" in rest:
+            raise ValueError(f"{spec!r}: expected constant:NU (one damping, N m s/rad per m)")
+        return "constant", _damping(spec, "NU", rest)
+    if head == "switched":
+        if rest.count(":") != 1:
+            raise ValueError(f"{spec!r}: expected switched:NU_OUT:NU_BACK (two dampings, N m s/rad per m)")
         out, back = rest.split(":")
-        return "switched", (float(out), float(back))
+        return "switched", (_damping(spec, "NU_OUT", out), _damping(spec, "NU_BACK", back))
     path = rest if head == "model" else spec
     if not Path(path).is_dir():
         raise ValueError(f"{spec!r} is no policy spec and no run folder")
     return "model", path
+
+
+def check_specs(parser, specs, kinds, spec: dict, args) -> None:
+    """``parser.error`` naming ``--policy`` and the spec whose damping lies outside the env's range, and
+    ``--centre`` where best-switched's grid would clip to one end of it (before the env is built)."""
+    from .env_args import damping_range
+
+    lo, hi = damping_range(spec)
+    for text, (kind, value) in zip(specs, kinds):
+        names = {"constant": ("NU",), "switched": ("NU_OUT", "NU_BACK")}.get(kind, ())
+        values = (value,) if kind == "constant" else (value if kind == "switched" else ())
+        for name, nu in zip(names, values):
+            if not lo * (1 - 1e-12) <= nu <= hi * (1 + 1e-12):
+                parser.error(f"argument --policy: {text!r}: {name} = {nu:g} lies outside the env's damping range "
+                             f"[{lo:g}, {hi:g}] N m s/rad per m (--nu-min, --nu-max)")
+        if kind == "best-switched" and args.centre is not None:
+            problem = search.centre_problem(args.centre, args.factors, lo, hi)
+            if problem:
+                parser.error(f"argument --centre: {problem}")
 
 
 def candidates_for(kind, value, venv, args, lin, models) -> list[search.Candidate]:
@@ -134,12 +170,14 @@ def plot_controllers(t_s, series: dict):
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
+    # Everything the arguments alone decide is checked before the env is built or --out is made.
     try:
         kinds = [parse_spec(s) for s in args.policies]
     except ValueError as e:
         parser.error(f"argument --policy: {e}")
-    if args.count < 2:  # as owsc search: a log-spaced grid needs both ends
-        parser.error(f"argument --count: must be >= 2, got {args.count}")
+    search.check_grid_arguments(args, parser)  # --count, --factors, --centre: as owsc search
+    env_args.check_flags(args, parser)
+    env_args.check_new_out(parser, args.out)
     from solver.running import output
 
     from solver.running.warp_log import set_warp_log_level
@@ -148,20 +186,24 @@ def main(argv: list[str] | None = None) -> int:
     from .policies import SB3Policy
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
-    models = {v: SB3Policy(v) for k, v in kinds if k == "model"}
+    try:
+        models = {v: SB3Policy(v) for k, v in kinds if k == "model"}
+    except FileNotFoundError as e:
+        parser.error(f"argument --policy: {e}")
     model_env = next(iter(models.values())).env_spec if models else None
     try:
         spec = env_args.resolve(args, model_env)
     except (OSError, ValueError) as e:
         parser.error(f"argument --agent-config: {e}")
-    phases = args.phases if args.phases is not None else list(range(spec["args"].get("warm_phases", 8)))
+    phases = env_args.check_phases(parser, args.phases, spec)
+    check_specs(parser, args.policies, kinds, spec, args)
     sizes = [group_size(k, args) for k, _ in kinds]
     venv, notes = env_args.make_vector_env_or_exit(parser, spec, sum(sizes) * len(phases), args.device, args.cache_dir)
     lin = linear_optimum(venv.sim.config, venv.tanks.scene)
     headroom = control_headroom(venv.sim.config, venv.tanks.scene)
     try:
         groups = [candidates_for(k, v, venv, args, lin, models) for k, v in kinds]
-        out, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/compare")
+        out, top = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/compare")
     except ValueError as e:
         parser.error(f"argument --policy: {e}")
     except FileExistsError as e:
@@ -171,7 +213,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         scores = search.run_candidates(venv, flat, phases)
     except ValueError as e:
-        parser.error(str(e))
+        output.discard_run_dir(out, top)  # nothing ran: no empty --out left to refuse the corrected command
+        parser.error(f"argument --policy: {e}")
     wall = time.perf_counter() - wall0
     flux = venv.tanks.flux_w_m
     rows = search.score_table(flat, scores, flux)

@@ -1,8 +1,12 @@
 """The env arguments of owsc search and owsc compare: a trained model's, else an agent config's env
-section, with command-line flags on top; and the OWSCVectorEnv they make."""
+section, with command-line flags on top; and the OWSCVectorEnv they make.
+
+The checks here (``check_flags``, ``check_phases``, ``check_damping``) run before the env is built or
+any output folder is made, and end as ``parser.error`` naming the option."""
 
 from __future__ import annotations
 
+import math
 import sys
 import warnings
 
@@ -32,10 +36,90 @@ def resolve(args, model_env: dict | None) -> dict:
         env_args = dict(model_env["args"])
         overrides = list(model_env["overrides"]) + list(args.overrides)
     else:
-        env_args = dict(agent_config.load(args.agent_config, "ppo")["env"])
+        env_args = dict(agent_config.load(args.agent_config, "ppo", check_algo=False)["env"])
         overrides = list(args.overrides)
     env_args.update({k: getattr(args, k) for k in FLAGS if getattr(args, k) is not None})
     return {"config": args.config, "overrides": overrides, "args": env_args}
+
+
+def flag(name: str) -> str:
+    """The command-line option of env argument ``name`` (``warm_phases`` -> ``--warm-phases``)."""
+    return f"--{name.replace('_', '-')}"
+
+
+def check_flags(args, parser) -> None:
+    """``parser.error`` naming the first env flag given with a value the env would refuse: a count of
+    warm phases below 1, a time or damping that is not finite or not > 0 (``--warmup-s``, ``--nu-min``:
+    >= 0), or ``--nu-max`` not above ``--nu-min``."""
+    for name in FLAGS:
+        v = getattr(args, name, None)
+        if v is None:
+            continue
+        if name == "warm_phases":
+            if v < 1:
+                parser.error(f"argument {flag(name)}: must be an integer >= 1, got {v}")
+        elif name in ("warmup_s", "nu_min"):
+            if not (math.isfinite(v) and v >= 0):
+                parser.error(f"argument {flag(name)}: must be finite and >= 0, got {v}")
+        elif not (math.isfinite(v) and v > 0):
+            parser.error(f"argument {flag(name)}: must be finite and > 0, got {v}")
+    lo, hi = getattr(args, "nu_min", None), getattr(args, "nu_max", None)
+    if lo is not None and hi is not None and not hi > lo:
+        parser.error(f"argument --nu-max: must be > --nu-min ({lo}), got {hi}")
+
+
+def env_value(spec: dict, name: str):
+    """The value of env argument ``name`` that ``spec`` gives the env: its own, else OWSCVectorEnv's default."""
+    if spec["args"].get(name) is not None:
+        return spec["args"][name]
+    import inspect
+
+    import owsc_env
+
+    return inspect.signature(owsc_env.OWSCVectorEnv.__init__).parameters[name].default
+
+
+def check_phases(parser, phases, spec: dict) -> list[int]:
+    """The warm phases to start from: ``phases`` (``--phases``; default all ``warm_phases`` of the env),
+    each an index in [0, warm_phases); else ``parser.error`` naming ``--phases`` (or ``--warm-phases``)."""
+    n = env_value(spec, "warm_phases")
+    if not (isinstance(n, int) and n >= 1):
+        parser.error(f"argument --warm-phases: must be an integer >= 1, got {n!r}")
+    if phases is None:
+        return list(range(n))
+    bad = [k for k in phases if not 0 <= k < n]
+    if bad:
+        parser.error(f"argument --phases: {' '.join(map(str, bad))} out of range: the env has warm_phases = {n}, "
+                     f"phases 0 to {n - 1}")
+    return list(phases)
+
+
+def damping_range(spec: dict) -> tuple[float, float]:
+    """(nu_min, nu_max) of the env that ``spec`` makes (N m s/rad per m)."""
+    return float(env_value(spec, "nu_min")), float(env_value(spec, "nu_max"))
+
+
+def check_damping(parser, option: str, what: str, nu: float, spec: dict) -> None:
+    """``parser.error`` naming ``option`` where the damping ``nu`` (``what``, e.g. "'constant:5': NU") is not
+    finite or lies outside the env's [nu_min, nu_max]."""
+    lo, hi = damping_range(spec)
+    if not (math.isfinite(nu) and lo * (1 - 1e-12) <= nu <= hi * (1 + 1e-12)):
+        parser.error(f"argument {option}: {what} = {nu!r} must lie in the env's damping range [{lo:g}, {hi:g}] "
+                     "N m s/rad per m (--nu-min, --nu-max)")
+
+
+def check_new_out(parser, out) -> None:
+    """``parser.error`` naming ``--out`` where it is a file or a folder that is not empty (as
+    solver.running.output.prepare_run_dir would refuse it later, after the env is built)."""
+    if out is None:
+        return
+    from pathlib import Path
+
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        parser.error(f"argument --out: --out {path} is a file; give the path of a new (or empty) folder")
+    if path.is_dir() and any(path.iterdir()):
+        parser.error(f"argument --out: --out {path} already exists and is not empty; choose a new folder")
 
 
 def make_vector_env(spec: dict, num_envs: int, device, cache_dir):

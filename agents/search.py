@@ -70,6 +70,35 @@ def constant_grid(nu_min: float, nu_max: float, count: int) -> list[Candidate]:
     return [constant(nu) for nu in np.geomspace(nu_min, nu_max, count)]
 
 
+def centre_problem(centre: float, factors, nu_min: float | None = None, nu_max: float | None = None) -> str | None:
+    """What is wrong with the centre damping of a switched grid (the text after ``--centre``), or None: it
+    must be finite and > 0, and with the env's range given, not so far out that every candidate clips
+    to one end of [nu_min, nu_max] (the grid would then be one constant damping)."""
+    if not (math.isfinite(centre) and centre > 0):
+        return f"must be a finite damping > 0 (N m s/rad per m), got {centre}"
+    if nu_min is not None and nu_max is not None:
+        lo, hi = centre * min(factors), centre * max(factors)
+        if hi <= nu_min:
+            return (f"{centre:g} x --factors spans {lo:.4g} to {hi:.4g}, all at or below the env's nu_min = {nu_min:g}: "
+                    "every candidate would be that one damping (--nu-min, --nu-max)")
+        if lo >= nu_max:
+            return (f"{centre:g} x --factors spans {lo:.4g} to {hi:.4g}, all at or above the env's nu_max = {nu_max:g}: "
+                    "every candidate would be that one damping (--nu-min, --nu-max)")
+    return None
+
+
+def check_grid_arguments(args, parser) -> None:
+    """``parser.error`` for a bad ``--count``, ``--factors`` or ``--centre`` (owsc search and owsc compare)."""
+    if args.count < 2:  # a log-spaced grid needs both ends
+        parser.error(f"argument --count: must be >= 2, got {args.count}")
+    if any(not (math.isfinite(f) and f > 0) for f in args.factors):
+        parser.error(f"argument --factors: must be finite and > 0, got {args.factors}")
+    if args.centre is not None:
+        problem = centre_problem(args.centre, args.factors)
+        if problem:
+            parser.error(f"argument --centre: {problem}")
+
+
 def switched_grid(centre: float, factors, nu_min: float, nu_max: float) -> list[Candidate]:
     """(centre f_out, centre f_back) for every pair of factors (len(factors)^2), clipped to [nu_min, nu_max]."""
     clip = lambda nu: float(np.clip(nu, nu_min, nu_max))  # noqa: E731
@@ -143,6 +172,34 @@ def open_out(args, parser) -> tuple[Path, bool]:
                               stem=Path(args.config).stem, root="runs/search", command="search")
 
 
+def check_out(args, parser) -> None:
+    """What open_out would refuse, checked before the env is built: ``--out`` a file, a folder holding a
+    stopped search with other arguments, or a folder that is not empty."""
+    if args.out is None:
+        return
+    out = Path(args.out)
+    if (out / ARGS).is_file() and not (out / "search.json").exists():
+        try:
+            theirs = json.loads((out / ARGS).read_text())
+        except (OSError, ValueError):
+            theirs = None
+        if theirs != json.loads(json.dumps(search_arguments(args))):
+            parser.error(f"argument --out: {out} holds a stopped search with other arguments ({out / ARGS}); "
+                         "run that command to resume it, or choose another folder")
+        return
+    env_args.check_new_out(parser, out)
+
+
+def _discard_out(out: Path, created: bool) -> None:
+    """Takes back the folder open_out has just made (its search_args.json, and the folder if it made it)."""
+    (out / ARGS).unlink(missing_ok=True)
+    if created:
+        try:
+            out.rmdir()
+        except OSError:
+            pass
+
+
 def plot_search(rows: list[dict], linear_nu: float | None):
     import matplotlib
 
@@ -162,12 +219,11 @@ def plot_search(rows: list[dict], linear_nu: float | None):
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
-    if args.count < 2:
-        parser.error(f"argument --count: must be >= 2, got {args.count}")
-    if any(not (math.isfinite(f) and f > 0) for f in args.factors):
-        parser.error(f"argument --factors: must be finite and > 0, got {args.factors}")
+    # Everything the arguments alone decide is checked before the env is built or --out is written.
+    check_grid_arguments(args, parser)
     if not (math.isfinite(args.checkpoint_every_s) and args.checkpoint_every_s >= 0):
         parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
+    env_args.check_flags(args, parser)
     from solver.running import output
 
     from solver.running.warp_log import set_warp_log_level
@@ -179,7 +235,12 @@ def main(argv: list[str] | None = None) -> int:
         spec = env_args.resolve(args, None)
     except (OSError, ValueError) as e:
         parser.error(f"argument --agent-config: {e}")
-    phases = args.phases if args.phases is not None else list(range(spec["args"].get("warm_phases", 8)))
+    phases = env_args.check_phases(parser, args.phases, spec)
+    if args.controller == "switched" and args.centre is not None:
+        problem = centre_problem(args.centre, args.factors, *env_args.damping_range(spec))
+        if problem:
+            parser.error(f"argument --centre: {problem}")
+    check_out(args, parser)
     per_phase = args.count if args.controller == "constant" else len(args.factors) ** 2
     venv, notes = env_args.make_vector_env_or_exit(parser, spec, per_phase * len(phases), args.device, args.cache_dir)
     lin = linear_optimum(venv.sim.config, venv.tanks.scene)
@@ -191,12 +252,16 @@ def main(argv: list[str] | None = None) -> int:
         centre = args.centre if args.centre is not None else (lin or {}).get("optimal_damping_n_m_s")
         if centre is None:
             parser.error("argument --centre: needed where linear theory gives no optimum (a submerged flap)")
+        problem = centre_problem(centre, args.factors, dm.nu_min, dm.nu_max)
+        if problem:  # the linear optimum, outside the env's range
+            parser.error(f"argument --centre: the linear-theory optimum (the default) {problem}; give --centre")
         candidates = switched_grid(centre, args.factors, dm.nu_min, dm.nu_max)
     from solver.errors import RunStopped
     from solver.running.runner import StopSignals
 
     from .rollout_checkpoint import RolloutCheckpoint
 
+    created = args.out is None or not Path(args.out).exists()
     out, resuming = open_out(args, parser)
     argv = sys.argv[1:] if argv is None else list(argv)
     resume = "owsc search " + shlex.join(argv + ([] if args.out is not None else ["--out", str(out)]))
@@ -211,6 +276,8 @@ def main(argv: list[str] | None = None) -> int:
         try:
             scores = run_candidates(venv, candidates, phases, checkpoint)
         except ValueError as e:
+            if not resuming:  # nothing ran: take back search_args.json, so that the corrected command may start
+                _discard_out(out, created)
             parser.error(f"argument --phases: {e}")
         except RunStopped as e:
             print(f"owsc search: stopped by {e.signal_name} at t = {e.time_s:.4g} s; checkpoint {e.out_dir}; "

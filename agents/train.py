@@ -43,6 +43,29 @@ def algo_class(name: str):
     return {"ppo": PPO, "sac": SAC}[name]
 
 
+TORCH_DEVICE_TYPES = ("cpu", "cuda", "mps")
+SEED_MAX = 2**32 - 1  # numpy's seeds
+
+
+def torch_device_problem(name: str) -> str | None:
+    """What is wrong with ``--torch-device name`` (torch cannot parse it, it names no device SB3 trains on,
+    or a CUDA index beyond the cards present), or None. "auto" is SB3's: CUDA when present."""
+    if name == "auto":
+        return None
+    import torch
+
+    try:
+        dev = torch.device(name)
+    except (RuntimeError, TypeError, ValueError):
+        return f"{name!r} is not a torch device; use cpu, cuda, cuda:N, mps or auto"
+    if dev.type not in TORCH_DEVICE_TYPES:
+        return f"{name!r} is not a device to train on; use cpu, cuda, cuda:N, mps or auto"
+    count = torch.cuda.device_count() if dev.type == "cuda" and torch.cuda.is_available() else 0
+    if dev.type == "cuda" and dev.index is not None and count and dev.index >= count:
+        return f"{name!r}: there are {count} CUDA devices (cuda:0 to cuda:{count - 1})"
+    return None
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="owsc train", description=__doc__.split("\n\n")[0])
     p.add_argument("config", nargs="?", help="a flap scene (case: waves, flaps.count >= 1)")
@@ -130,7 +153,7 @@ def _companion(model_path: Path, what: str, root_name: str) -> Path:
 def _resolve_new(args, parser) -> dict:
     if args.config is None or args.algo is None:
         parser.error("a CONFIG and --algo are needed (or --resume DIR)")
-    try:
+    try:  # the hyperparameters too, against SB3's signatures: before the env is built
         agent = agent_config.load(args.agent_config or DEFAULT_AGENT_CONFIG, args.algo)
     except (OSError, ValueError) as e:
         parser.error(f"argument --agent-config: {e}")
@@ -193,17 +216,45 @@ def save_run(model, run: Path) -> None:
         model.save_replay_buffer(run / REPLAY_BUFFER)
 
 
+def _build_model(args, agent: dict, vec, monitor: Path, model_path: Path | None):
+    """The SB3 model on ``vec`` (through VecMonitor to ``monitor``, and VecNormalize): loaded from
+    ``model_path`` (a resume) or new from the agent's hyperparameters."""
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    policy, kwargs, norm = agent_config.sb3_kwargs(agent["hyperparams"])
+    env = VecMonitor(vec, filename=str(monitor))
+    cls = algo_class(agent["algo"])
+    if model_path is not None:
+        if norm is not None:
+            env = VecNormalize.load(str(_companion(model_path, "vecnormalize", VECNORMALIZE)), env)
+        model = cls.load(model_path, env=env, device=args.torch_device)
+        replay = _companion(model_path, "replay_buffer", REPLAY_BUFFER)
+        if hasattr(model, "replay_buffer") and replay.is_file():
+            model.load_replay_buffer(replay)
+        vec.seed(agent["seed"] + model.num_timesteps)  # a fresh stream of start phases
+        return model
+    if norm is not None:
+        env = VecNormalize(env, **norm)
+    return cls(policy, env, seed=agent["seed"], device=args.torch_device, verbose=0, **kwargs)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = _parser()
     args = parser.parse_args(argv)
     from solver.running import output
     from solver.errors import ConfigError
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    problem = torch_device_problem(args.torch_device)
+    if problem:
+        parser.error(f"argument --torch-device: {problem}")
+    if args.seed is not None and not 0 <= args.seed <= SEED_MAX:
+        parser.error(f"argument --seed: must be in [0, {SEED_MAX}], got {args.seed}")
+    if args.timesteps is not None and args.timesteps < 1:
+        parser.error(f"argument --timesteps: must be >= 1, got {args.timesteps}")
     if args.resume:
         # The run folder fixes what these choose; silently ignoring them would train something else than asked.
         fixed = {"CONFIG": args.config, "--algo": args.algo, "--agent-config": args.agent_config,
@@ -223,6 +274,9 @@ def main(argv: list[str] | None = None) -> int:
             spec["agent"]["timesteps"] = args.timesteps
     else:
         spec = _resolve_new(args, parser)
+        from .env_args import check_new_out
+
+        check_new_out(parser, args.out)  # before the env is built
         start = 0
     cache_dir = args.cache_dir if args.cache_dir is not None else spec["env"].get("cache_dir")
     try:
@@ -231,9 +285,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(e))
     except ValueError as e:
         parser.error(f"argument config: {e}" if "config" in str(e) else str(e))
+    top = None
     if not args.resume:
         try:
-            run, _ = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/train")
+            run, top = output.prepare_run_dir(args.out, Path(args.config).stem, root="runs/train")
         except FileExistsError as e:
             parser.error(f"argument --out: {e}")
         spec["env"]["cache_dir"] = None if cache_dir is None else str(cache_dir)
@@ -243,21 +298,14 @@ def main(argv: list[str] | None = None) -> int:
     output.write_text(run / CONFIG, yaml.safe_dump(spec, sort_keys=False))
 
     agent = spec["agent"]
-    policy, kwargs, norm = agent_config.sb3_kwargs(agent["hyperparams"])
-    env = VecMonitor(vec, filename=str(run / f"monitor_{start}"))
-    cls = algo_class(agent["algo"])
-    if args.resume:
-        if norm is not None:
-            env = VecNormalize.load(str(_companion(model_path, "vecnormalize", VECNORMALIZE)), env)
-        model = cls.load(model_path, env=env, device=args.torch_device)
-        replay = _companion(model_path, "replay_buffer", REPLAY_BUFFER)
-        if hasattr(model, "replay_buffer") and replay.is_file():
-            model.load_replay_buffer(replay)
-        vec.seed(agent["seed"] + model.num_timesteps)  # a fresh stream of start phases
-    else:
-        if norm is not None:
-            env = VecNormalize(env, **norm)
-        model = cls(policy, env, seed=agent["seed"], device=args.torch_device, verbose=0, **kwargs)
+    monitor = run / f"monitor_{start}"
+    try:
+        model = _build_model(args, agent, vec, monitor, model_path if args.resume else None)
+    except BaseException:
+        if not args.resume:  # a new run that could not start: take its folder back, so --out stays usable
+            Path(f"{monitor}.monitor.csv").unlink(missing_ok=True)
+            output.discard_run_dir(run, top)
+        raise
     model.set_logger(_logger(run, start))
     wall0 = time.perf_counter()
     stopped = _learn(model, run, agent["timesteps"], agent["checkpoint_steps"], vec.num_envs, not args.no_progress)

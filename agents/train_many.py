@@ -51,23 +51,33 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def parse_params(specs: list[str], algo: str, section: dict, parser) -> list[tuple[str, list]]:
-    """(key, values) of each --param; a key must be in the agent config's section or be a keyword of
-    the SB3 algorithm's class."""
-    import inspect
+    """(key, values) of each --param; a key must be one an agent config's section may hold (a keyword of
+    the SB3 algorithm's class that owsc train does not set itself, policy, normalize), and each value
+    one it may take there (agents.agent_config.hyperparam_problem)."""
+    from . import agent_config
 
-    from .train import algo_class
-
-    signature = inspect.signature(algo_class(algo).__init__).parameters
-    known = set(section) | {k for k in signature if not k.startswith("_")} - {"self", "env", "policy"}
-    params = []
+    known = set(agent_config.hyperparam_keys(algo))
+    params, seen = [], set()
     for spec in specs:
         key, sep, values = spec.partition("=")
         if not sep or not key or not values:
             parser.error(f"argument --param: expected KEY=V1,V2,..., got {spec!r}")
         if key not in known:
-            parser.error(f"argument --param: {key!r} is neither in the agent config's {algo} section nor a keyword of "
-                         f"SB3's {algo.upper()} (known: {', '.join(sorted(known))})")
-        params.append((key, [yaml.safe_load(v) for v in values.split(",")]))
+            parser.error(f"argument --param: {key!r} is not a hyperparameter of the agent config's {algo} section "
+                         f"(a keyword of SB3's {algo.upper()} that owsc train does not set; known: {', '.join(sorted(known))})")
+        if key in seen:
+            parser.error(f"argument --param: {key} is given twice")
+        seen.add(key)
+        try:
+            parsed = [yaml.safe_load(v) for v in values.split(",")]
+        except yaml.YAMLError as e:
+            parser.error(f"argument --param: {spec!r}: a value is not valid YAML ({getattr(e, 'problem', None) or e})")
+        for text, value in zip(values.split(","), parsed):
+            problem = agent_config.hyperparam_problem(algo, key, value)
+            if problem is not None:
+                problem = problem[len(key) + 2:] if problem.startswith(key + ": ") else problem
+                parser.error(f"argument --param: {key}={text}: {problem}")
+        params.append((key, parsed))
     return params
 
 
@@ -99,21 +109,50 @@ def _row(run: Path, name: str, seed: int, values: dict, code: int | None) -> dic
             "device": device, "exit_code": code}
 
 
+def _check_scene(args, parser) -> None:
+    """``parser.error`` where CONFIG with ``--set`` is no flap scene or cannot be read (before OUT is
+    written: each run would refuse it)."""
+    from solver.config import load_config
+    from solver.errors import ConfigError
+
+    try:
+        cfg = load_config(args.config, list(args.overrides))
+    except ConfigError as e:
+        parser.error(str(e))
+    except (OSError, ValueError) as e:
+        parser.error(f"argument config: {e}")
+    if cfg.case != "waves" or cfg.flaps.count < 1:
+        parser.error(f"argument config: {args.config} must be a wave scene with flaps (case: waves, flaps.count >= 1), "
+                     f"got case {cfg.case!r} with {cfg.flaps.count} flaps")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
     from . import agent_config
 
+    from .train import SEED_MAX, torch_device_problem
+
     check_backend_arguments(args, parser)
     if len(set(args.seeds)) != len(args.seeds):
         parser.error(f"argument --seeds: repeated seed in {args.seeds}")
-    try:
+    bad_seeds = [s for s in args.seeds if not 0 <= s <= SEED_MAX]
+    if bad_seeds:
+        parser.error(f"argument --seeds: must be in [0, {SEED_MAX}], got {' '.join(map(str, bad_seeds))}")
+    for name, value in (("--timesteps", args.timesteps), ("--num-envs", args.num_envs)):
+        if value is not None and value < 1:  # 0 is a value, not "the agent config's"
+            parser.error(f"argument {name}: must be >= 1, got {value}")
+    problem = torch_device_problem(args.torch_device)
+    if problem:
+        parser.error(f"argument --torch-device: {problem}")
+    try:  # load checks the file first (YAML, keys, values); then the document as it is, for the variants
+        section = agent_config.load(args.agent_config, args.algo)["hyperparams"]
         with open(args.agent_config) as f:
             base = yaml.safe_load(f)
-        section = agent_config.load(args.agent_config, args.algo)["hyperparams"]
     except (OSError, ValueError) as e:
         parser.error(f"argument --agent-config: {e}")
     params = parse_params(args.param, args.algo, section, parser)
+    _check_scene(args, parser)
 
     from solver.running import output
 
@@ -130,13 +169,13 @@ def main(argv: list[str] | None = None) -> int:
         for seed in args.seeds:
             name = f"{args.algo}_seed{seed}" + ("" if not values else f"_{variant}")
             run = out / "runs" / name
-            common = (["--timesteps", str(args.timesteps)] if args.timesteps else []) + ["--no-progress"]
+            common = (["--timesteps", str(args.timesteps)] if args.timesteps is not None else []) + ["--no-progress"]
             if args.device:
                 common += ["--device", args.device]
             fresh = [args.config, "--algo", args.algo, "--agent-config", str(cfg_path), "--seed", str(seed),
                      "--out", str(run), "--torch-device", args.torch_device, *common]
             fresh += [a for o in args.overrides for a in ("--set", o)]
-            fresh += ["--num-envs", str(args.num_envs)] if args.num_envs else []
+            fresh += ["--num-envs", str(args.num_envs)] if args.num_envs is not None else []
             fresh += ["--cache-dir", args.cache_dir] if args.cache_dir else []
             resume = ["--resume", str(run), "--torch-device", args.torch_device] + common
             done = (run / "summary.json").is_file() and json.loads((run / "summary.json").read_text()).get("finished")

@@ -33,22 +33,55 @@ def resolve_device(name: str | None) -> str:
 
 
 def _parse_sizes(text: str) -> list[int]:
+    """--sizes: comma-separated whole particle counts, k or m for thousands or millions (1.5m), 1000 to 400m."""
+    from decimal import Decimal, InvalidOperation
+
+    from .running.bench import MAX_PARTICLES as MAX_BENCH_PARTICLES
+
     out = []
-    for part in text.split(","):
-        part = part.strip().lower()
+    for raw in text.split(","):
+        part = raw.strip().lower()
         mult = 1
         if part.endswith("m"):
             mult, part = 1_000_000, part[:-1]
         elif part.endswith("k"):
             mult, part = 1_000, part[:-1]
         try:
-            value = int(float(part) * mult)
-        except ValueError:
-            raise ConfigError("--sizes", f"cannot read {text!r}; use e.g. 250k,1m,4m") from None
+            value = Decimal(part) * mult
+        except InvalidOperation:
+            raise ConfigError("--sizes", f"cannot read {raw.strip()!r} in {text!r}; use e.g. 250k,1m,4m") from None
+        except ArithmeticError:  # decimal.Overflow: beyond any count
+            value = Decimal("Infinity") if not part.startswith("-") else Decimal("-Infinity")
+        if value.is_nan():
+            raise ConfigError("--sizes", f"{raw.strip()!r} is not a particle count; use e.g. 250k,1m,4m")
+        if value.is_infinite() and value > 0:
+            raise ConfigError("--sizes", f"{raw.strip()!r} is not a finite particle count (at most {MAX_BENCH_PARTICLES:,})")
+        if value.is_finite() and value != value.to_integral_value():
+            raise ConfigError("--sizes", f"{raw.strip()!r} is not a whole number of particles")
         if value < 1000:
-            raise ConfigError("--sizes", f"{value} particles is too few for a benchmark (at least 1000)")
-        out.append(value)
+            raise ConfigError("--sizes", f"{raw.strip()!r} is too few particles for a benchmark (at least 1000)")
+        if value > MAX_BENCH_PARTICLES:
+            raise ConfigError("--sizes", f"{raw.strip()!r}: more than {MAX_BENCH_PARTICLES:,} particles, the most the "
+                                         "benchmark tank lays out with 32-bit particle ids")
+        out.append(int(value))
     return out
+
+
+def _check_out_file(flag: str, text: str) -> Path:
+    """A file path to write at the end (--out of owsc bench): refused before the work when it cannot be written."""
+    import os
+
+    path = Path(text)
+    if path.is_dir():
+        raise ConfigError(flag, f"{text} is a folder; give the path of a file to write (e.g. {Path(text) / 'bench.json'})")
+    if path.exists() and not path.is_file():
+        raise ConfigError(flag, f"{text} exists and is not a file")
+    parent = path.parent
+    if not parent.is_dir():
+        raise ConfigError(flag, f"the folder {parent} of {text} does not exist (or is not a folder)")
+    if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise ConfigError(flag, f"{text} cannot be written (no permission)")
+    return path
 
 
 def _print_warnings(texts: list[str], indent: str = "") -> None:
@@ -102,13 +135,29 @@ def _name_matches(name: str, text: str) -> bool:
     return fnmatch.fnmatchcase(name, text) if any(c in text for c in "*?[") else text in name
 
 
+def _check_sets(sets: list[str]) -> None:
+    """--set KEY=VALUE of a command that applies it to many configs: its form, checked once, naming --set."""
+    from .config import parse_override
+
+    for text in sets:
+        try:
+            parse_override(text)
+        except ConfigError as exc:
+            raise ConfigError("--set", f"{text!r}: {str(exc).split(': ', 1)[-1]}") from None
+
+
 def cmd_grid(args) -> int:
-    """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones."""
-    from .running.grid import expand_grid
+    """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones. Every run's
+    config is built and validated first (as owsc sweep's cases), so a bad grid, --set or run stops before any
+    run (--list too); before running, each chosen run's scene is checked too."""
+    from .running.grid import expand_grid, run_configs
     from .running.output import discard_run_dir
     from .running.runner import CHECKPOINT, check_scene, run_case
 
-    runs = [r for r in expand_grid(args.grid) if all(_name_matches(r.name, s) for s in args.only)]
+    _check_sets(args.set)
+    every = expand_grid(args.grid)
+    run_configs(every, args.set, args.grid)  # each run's config, validated: a GridError names the run and field
+    runs = [r for r in every if all(_name_matches(r.name, s) for s in args.only)]
     if not runs:
         raise ConfigError("--only", f"no run of {args.grid} matches {args.only}")
     if args.list:
@@ -116,19 +165,31 @@ def cmd_grid(args) -> int:
             print(r.name, "  owsc run", r.config_path, " ".join(f"--set {o}" for o in r.overrides + tuple(args.set)))
         print(f"{len(runs)} runs", file=sys.stderr)
         return 0
-    device = resolve_device(args.device)
+    from .running.grid import GridError
+
     root = Path(args.out)
+    if root.exists() and not root.is_dir():
+        raise ConfigError("--out", f"{root} is a file; give the folder of the runs")
+    todo = {}  # name -> (config, warnings) of each run to do, its scene checked before any run
+    for r in runs:
+        if not (root / r.name / "summary.json").is_file():
+            cfg = load_config(r.config_path, list(r.overrides) + args.set + ["run.progress=false"])
+            try:
+                todo[r.name] = cfg, check_scene(cfg)
+            except ConfigError as exc:
+                raise GridError(args.grid, exc.field, str(exc), run=r.name) from None
+    device = resolve_device(args.device)
     done = diverged = 0
     stopped: RunStopped | None = None
     for i, r in enumerate(runs):
         folder = root / r.name
-        if (folder / "summary.json").is_file():
+        if r.name not in todo:
             done += 1
             continue
         resume = (folder / CHECKPOINT).is_file()
-        cfg = load_config(r.config_path, list(r.overrides) + args.set + ["run.progress=false"])
+        cfg, warnings = todo[r.name]
         print(f"[{i + 1}/{len(runs)}] {'resuming' if resume else 'running'} {r.name}", file=sys.stderr)
-        _print_warnings(check_scene(cfg), "  ")
+        _print_warnings(warnings, "  ")
         fresh = not folder.exists()
         folder.mkdir(parents=True, exist_ok=True)
         try:
@@ -152,17 +213,25 @@ def cmd_grid(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from .running.bench import run_bench
+    """Every input is checked before the benchmark: --sizes, --steps, --set (each size's config) and --out."""
+    from .running.bench import bench_config, run_bench
     from .running.output import write_json
 
-    device = resolve_device(args.device)
-    sizes = _parse_sizes(args.sizes) if args.sizes else ([250_000, 1_000_000, 4_000_000] if device != "cpu" else [20_000])
+    sizes = _parse_sizes(args.sizes) if args.sizes is not None else None
     if args.steps < 1:
-        raise ConfigError("--steps", "must be at least 1")
+        raise ConfigError("--steps", f"must be at least 1, got {args.steps}")
+    out = _check_out_file("--out", args.out) if args.out is not None else None
+    _check_sets(args.set)
+    defaults = {"cuda": [250_000, 1_000_000, 4_000_000], "cpu": [20_000]}
+    for size in sizes or defaults["cpu"] + defaults["cuda"]:
+        bench_config(size, args.set)  # a bad --set names its field here, before any size runs
+    device = resolve_device(args.device)
+    if sizes is None:
+        sizes = defaults["cuda"] if device != "cpu" else defaults["cpu"]
     results = run_bench(sizes, device, steps=args.steps, overrides=args.set, profile=args.profile,
                         log=lambda s: print(s, file=sys.stderr))
-    if args.out:
-        write_json(Path(args.out), {"command": " ".join(sys.argv), "results": results})
+    if out is not None:
+        write_json(out, {"command": " ".join(sys.argv), "results": results})
     print(json.dumps(results, indent=2))
     return 0
 
@@ -186,7 +255,9 @@ def cmd_calibrate(args) -> int:
     return 0 if result.converged else 1
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, other_commands: tuple[str, ...] = ()) -> int:
+    """``other_commands``: the names of commands that the caller runs itself (agents.cli's), listed with the
+    solver's in the usage line and where an unknown command is refused."""
     parser = argparse.ArgumentParser(prog="owsc", description="2D SPH numerical wave tank")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -232,11 +303,17 @@ def main(argv: list[str] | None = None) -> int:
     table = sub.add_parser("config-table", help="print the reference table of config keys (Markdown)")
     table.set_defaults(func=lambda a: print(reference_table()) or 0)
 
+    if other_commands:
+        names = [*sub.choices, *(c for c in other_commands if c not in sub.choices)]
+        parser.usage = f"%(prog)s [-h] {{{','.join(names)}}} ..."
+        argv = sys.argv[1:] if argv is None else list(argv)
+        if argv and not argv[0].startswith("-") and argv[0] not in sub.choices:
+            parser.error(f"argument command: invalid choice: {argv[0]!r} (choose from {', '.join(map(repr, names))})")
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ConfigError, FileExistsError, FileNotFoundError) as exc:
-        print(f"owsc: error: {exc}", file=sys.stderr)
+    except (ConfigError, FileExistsError, FileNotFoundError) as exc:  # bad input, as argparse reports it: exit 2
+        print(f"owsc {args.command}: error: {exc}", file=sys.stderr)
         return 2
 
 

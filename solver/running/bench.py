@@ -8,12 +8,15 @@ shifting) for a warm-up and then a timed number of steps while the flow is devel
 from __future__ import annotations
 
 import math
+import numbers
 import time
 from collections import defaultdict
 
 import warp as wp
 
 from ..config import load_config
+
+MAX_PARTICLES = 400_000_000  # the tank's lattice (about 4.8 sites a particle) within 32-bit particle ids
 
 
 def bench_config(target_particles: int, overrides: list[str] | None = None):
@@ -25,14 +28,37 @@ def bench_config(target_particles: int, overrides: list[str] | None = None):
     return load_config(None, base + list(overrides or []))
 
 
+def _is_int(v) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
+
+
+def check_bench_arguments(sizes, steps, warmup_steps) -> list[int]:
+    """run_bench's arguments: a ValueError naming the one that is not a whole number in range; the sizes as a list."""
+    if isinstance(sizes, (str, bytes)) or not hasattr(sizes, "__iter__"):
+        raise ValueError(f"run_bench: sizes must be a list of particle counts, got {sizes!r}")
+    sizes = list(sizes)
+    if not sizes:
+        raise ValueError("run_bench: sizes is empty; give at least one particle count")
+    for target in sizes:
+        if not _is_int(target) or not 1000 <= target <= MAX_PARTICLES:
+            raise ValueError(f"run_bench: sizes must be whole particle counts from 1000 to {MAX_PARTICLES:,}, "
+                             f"got {target!r}")
+    if not _is_int(steps) or steps < 1:
+        raise ValueError(f"run_bench: steps must be a whole number of at least 1, got {steps!r}")
+    if not _is_int(warmup_steps) or warmup_steps < 0:
+        raise ValueError(f"run_bench: warmup_steps must be a whole number of at least 0, got {warmup_steps!r}")
+    return sizes
+
+
 def run_bench(sizes: list[int], device: str | None, steps: int = 200, warmup_steps: int = 64,
               overrides: list[str] | None = None, profile: bool = False, log=print) -> list[dict]:
     from ..core.simulator import Simulator
     from ..scene.build import build_scene
 
+    sizes = check_bench_arguments(sizes, steps, warmup_steps)
+    configs = [bench_config(target, overrides) for target in sizes]  # a bad override stops before any size runs
     results = []
-    for target in sizes:
-        cfg = bench_config(target, overrides)
+    for target, cfg in zip(sizes, configs):
         sim = Simulator(build_scene(cfg), device)
         sim.advance_steps(warmup_steps)  # compiles, captures the graph, leaves the t = 0 transient
         s0, t0 = sim.steps, time.perf_counter()

@@ -319,9 +319,17 @@ def load(path, algo: str, env_id: str = ENV_ID, *, check_algo: bool = True) -> d
         problem = _env_problem(key, value)
         if problem is not None:
             raise ValueError(f"agent config {path}: {env_id}.env.{key}: {problem}")
+    from owsc_env.tanks import check_arguments
+
+    try:  # the env's own ranges (warmup_s > 0, a log map's nu_min > 0, nu_max > nu_min, ...)
+        check_arguments(**{k: v for k, v in env.items() if k != "wave_phase_obs"})
+    except ValueError as e:
+        raise ValueError(f"agent config {path}: {env_id}.env: {e}") from None
     counts = {}
     for key, default in (("n_envs", 16), ("n_timesteps", 10000), ("checkpoint_steps", 10000)):
         value = section.get(key, default)
+        if isinstance(value, float) and value.is_integer():  # e.g. !!float 1e5, as rl-baselines3-zoo writes counts
+            value = int(value)
         if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
             raise ValueError(f"agent config {path}: {env_id}.{key}: must be an integer >= 1, got {value!r}")
         counts[key] = value

@@ -1,7 +1,7 @@
 """The env arguments of owsc search and owsc compare: a trained model's, else an agent config's env
 section, with command-line flags on top; and the OWSCVectorEnv they make.
 
-The checks here (``check_flags``, ``check_phases``, ``check_damping``) run before the env is built or
+The checks here (``check_flags``, ``check_phases``) run before the env is built or
 any output folder is made, and end as ``parser.error`` naming the option."""
 
 from __future__ import annotations
@@ -49,8 +49,8 @@ def flag(name: str) -> str:
 
 def check_flags(args, parser) -> None:
     """``parser.error`` naming the first env flag given with a value the env would refuse: a count of
-    warm phases below 1, a time or damping that is not finite or not > 0 (``--warmup-s``, ``--nu-min``:
-    >= 0), or ``--nu-max`` not above ``--nu-min``."""
+    warm phases below 1, a time or damping that is not finite or not > 0 (``--nu-min``: >= 0), or
+    ``--nu-max`` not above ``--nu-min``."""
     for name in FLAGS:
         v = getattr(args, name, None)
         if v is None:
@@ -58,7 +58,7 @@ def check_flags(args, parser) -> None:
         if name == "warm_phases":
             if v < 1:
                 parser.error(f"argument {flag(name)}: must be an integer >= 1, got {v}")
-        elif name in ("warmup_s", "nu_min"):
+        elif name == "nu_min":
             if not (math.isfinite(v) and v >= 0):
                 parser.error(f"argument {flag(name)}: must be finite and >= 0, got {v}")
         elif not (math.isfinite(v) and v > 0):
@@ -97,15 +97,6 @@ def check_phases(parser, phases, spec: dict) -> list[int]:
 def damping_range(spec: dict) -> tuple[float, float]:
     """(nu_min, nu_max) of the env that ``spec`` makes (N m s/rad per m)."""
     return float(env_value(spec, "nu_min")), float(env_value(spec, "nu_max"))
-
-
-def check_damping(parser, option: str, what: str, nu: float, spec: dict) -> None:
-    """``parser.error`` naming ``option`` where the damping ``nu`` (``what``, e.g. "'constant:5': NU") is not
-    finite or lies outside the env's [nu_min, nu_max]."""
-    lo, hi = damping_range(spec)
-    if not (math.isfinite(nu) and lo * (1 - 1e-12) <= nu <= hi * (1 + 1e-12)):
-        parser.error(f"argument {option}: {what} = {nu!r} must lie in the env's damping range [{lo:g}, {hi:g}] "
-                     "N m s/rad per m (--nu-min, --nu-max)")
 
 
 def check_new_out(parser, out) -> None:

@@ -578,8 +578,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(excluded)} cases excluded fluid particles (checks.max_excluded_fraction), at most {excluded[most]} "
               f"({most}); the table's excluded_particles column has each")
     if waiting:
-        print(f"owsc sweep: no batch left would end within --time-budget-s {args.time_budget_s:g} s "
-              f"({budget.elapsed_s():.0f} s so far): {waiting} cases in {len(left)} batch{'es' * (len(left) != 1)} left; "
+        print(f"owsc sweep: --time-budget-s {args.time_budget_s:g} s ({budget.elapsed_s():.0f} s so far) left {waiting} "
+              f"cases in {len(left)} batch{'es' * (len(left) != 1)}, each too long for the time left when its turn came; "
               f"resume: {command}",
               file=sys.stderr)
         if args.retry_diverged:

@@ -47,6 +47,32 @@ def _positive(name: str, value) -> float:
     return v
 
 
+def check_arguments(*, control_interval_s=0.1, episode_s=20.0, nu_min=1.0, nu_max=100.0, damping_map="log",
+                    warm_phases=8, warmup_s=None, angle_scale_rad=0.5, overrides=()) -> dict:
+    """The env's arguments checked as the env checks them, without building anything (a ValueError naming the
+    first bad one; agent configs are checked with it too), and converted: the times and scales as floats, the
+    damping map a DampingMap, warm_phases an int, overrides a tuple."""
+    out = {"control_interval_s": _positive("control_interval_s", control_interval_s),
+           "episode_s": _positive("episode_s", episode_s)}
+    if out["control_interval_s"] > out["episode_s"] * (1 + 1e-12):
+        raise ValueError(f"control_interval_s ({control_interval_s} s) must not exceed episode_s ({episode_s} s)")
+    phases = as_number("warm_phases", warm_phases)
+    if not math.isfinite(phases) or int(phases) != phases or phases < 1:
+        raise ValueError(f"warm_phases must be an integer >= 1, got {warm_phases!r}")
+    overrides = () if overrides is None else overrides
+    if not isinstance(overrides, (list, tuple)) or not all(isinstance(o, str) for o in overrides):
+        raise ValueError(f"overrides must be a list of 'KEY=VALUE' strings, got {overrides!r}")
+    out["damping_map"] = DampingMap(as_number("nu_min", nu_min), as_number("nu_max", nu_max), damping_map)
+    if out["damping_map"].nu_max > PTO_DAMPING_MAX:
+        raise ValueError(f"nu_max must not exceed the solver's {PTO_DAMPING_MAX:g} N m s/rad per m, got {nu_max!r}")
+    if warmup_s is not None:
+        _positive("warmup_s", warmup_s)
+    angle = as_number("angle_scale_rad", angle_scale_rad)
+    if not (math.isfinite(angle) and angle > 0):
+        raise ValueError(f"angle_scale_rad must be finite and > 0 rad, got {angle_scale_rad!r}")
+    return {**out, "warm_phases": int(phases), "overrides": tuple(overrides), "angle_scale_rad": angle}
+
+
 class TankBatch:
     """``tanks`` tanks of the flap scene ``config``; see OWSCEnv for the meaning of the arguments."""
 
@@ -54,21 +80,13 @@ class TankBatch:
                  episode_s: float = 20.0, device: str | None = None, nu_min: float = 1.0, nu_max: float = 100.0,
                  damping_map: str = "log", warm_phases: int = 8, warmup_s: float | None = None,
                  cache_dir: str | Path | None = None, wave_phase_obs: bool = False, angle_scale_rad: float = 0.5):
-        self.control_interval_s = _positive("control_interval_s", control_interval_s)
-        self.episode_s = _positive("episode_s", episode_s)
-        if self.control_interval_s > self.episode_s * (1 + 1e-12):
-            raise ValueError(f"control_interval_s ({control_interval_s} s) must not exceed episode_s ({episode_s} s)")
-        phases = as_number("warm_phases", warm_phases)
-        if not math.isfinite(phases) or int(phases) != phases or phases < 1:
-            raise ValueError(f"warm_phases must be an integer >= 1, got {warm_phases!r}")
-        overrides = () if overrides is None else overrides
-        if not isinstance(overrides, (list, tuple)) or not all(isinstance(o, str) for o in overrides):
-            raise ValueError(f"overrides must be a list of 'KEY=VALUE' strings, got {overrides!r}")
+        a = check_arguments(control_interval_s=control_interval_s, episode_s=episode_s, nu_min=nu_min, nu_max=nu_max,
+                            damping_map=damping_map, warm_phases=warm_phases, warmup_s=warmup_s,
+                            angle_scale_rad=angle_scale_rad, overrides=overrides)
+        self.control_interval_s, self.episode_s, self.damping_map = a["control_interval_s"], a["episode_s"], a["damping_map"]
+        overrides, warm_phases, angle_scale_rad = a["overrides"], a["warm_phases"], a["angle_scale_rad"]
         # Whole control intervals; a remainder of episode_s adds one more interval.
         self.max_steps = math.ceil(self.episode_s / self.control_interval_s - 1e-9)
-        self.damping_map = DampingMap(as_number("nu_min", nu_min), as_number("nu_max", nu_max), damping_map)
-        if self.damping_map.nu_max > PTO_DAMPING_MAX:
-            raise ValueError(f"nu_max must not exceed the solver's {PTO_DAMPING_MAX:g} N m s/rad per m, got {nu_max!r}")
 
         cfg = load_flap_config(config, overrides, tanks)
         dev = wp.get_device(device)
@@ -82,7 +100,7 @@ class TankBatch:
         self.gauges_x_m = sorted(x for x in scene.gauges_x_m if x < min(scene.flaps_x_m))[:3]
         self.gauges = WaveGauges(self.sim, [x0 + x for x in self.gauges_x_m])  # still water at t = 0
         self.obs_layout = ObservationLayout(self.n_flaps, len(self.gauges_x_m), scene.period_s, scene.height_m,
-                                            as_number("angle_scale_rad", angle_scale_rad), bool(wave_phase_obs))
+                                            angle_scale_rad, bool(wave_phase_obs))
         self.flux_w_m = scene.energy_flux_w_m
         self.warmup_s = warm_start.warmup_time_s(scene) if warmup_s is None else _positive("warmup_s", warmup_s)
         self.clean_window_s = warm_start.clean_window_s(scene, self.warmup_s)

@@ -147,19 +147,18 @@ def _check_sets(sets: list[str]) -> None:
 
 
 def cmd_grid(args) -> int:
-    """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones. Every run's
-    config is built and validated first (as owsc sweep's cases), so a bad grid, --set or run stops before any
-    run (--list too); before running, each chosen run's scene is checked too."""
+    """List or run the runs of a grid file; a rerun skips finished runs and resumes interrupted ones. Every chosen
+    run's config is built and validated first (as owsc sweep's cases), so a bad grid, --set or run stops before
+    any run (--list too); before running, each chosen run's scene is checked too."""
     from .running.grid import expand_grid, run_configs
     from .running.output import discard_run_dir
     from .running.runner import CHECKPOINT, check_scene, run_case
 
     _check_sets(args.set)
-    every = expand_grid(args.grid)
-    run_configs(every, args.set, args.grid)  # each run's config, validated: a GridError names the run and field
-    runs = [r for r in every if all(_name_matches(r.name, s) for s in args.only)]
+    runs = [r for r in expand_grid(args.grid) if all(_name_matches(r.name, s) for s in args.only)]
     if not runs:
         raise ConfigError("--only", f"no run of {args.grid} matches {args.only}")
+    run_configs(runs, args.set, args.grid)  # each chosen run's config, validated: a GridError names the run and field
     if args.list:
         for r in runs:
             print(r.name, "  owsc run", r.config_path, " ".join(f"--set {o}" for o in r.overrides + tuple(args.set)))

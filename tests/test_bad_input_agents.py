@@ -227,3 +227,22 @@ def test_compare_names_a_policy_run_folder_that_holds_no_model(tmp_path, capsys)
     out = tmp_path / "cmp"
     err = refused(compare.main, [TINY, "--device", "cpu", "--out", str(out), "--policy", str(run)], capsys, "compare")
     assert "argument --policy: " in err and "holds no model model.zip" in err and not out.exists()
+
+
+@pytest.mark.parametrize("env_key, value, words", [
+    ("warmup_s", 0, "warmup_s must be finite and > 0 s"),
+    ("nu_min", 0.0, "nu_min must be finite and > 0 for a log map"),
+    ("nu_max", 0.1, "nu_max must be finite and > nu_min"),
+])
+def test_agent_config_env_values_the_env_would_refuse_are_named_before_any_folder(tmp_path, env_key, value, words):
+    """The env section is checked by the env's own rules (owsc_env.tanks.check_arguments), so train-many writes
+    no --out for a warm-up of 0, a log map from 0 or a range that is empty."""
+    path = agent_file(tmp_path, lambda s: s["env"].update({env_key: value}))
+    with pytest.raises(ValueError, match=words):
+        agent_config.load(path, "ppo")
+
+
+def test_agent_config_counts_written_as_whole_floats_are_read_as_integers(tmp_path):
+    path = agent_file(tmp_path, lambda s: s.update(n_timesteps=100.0, n_envs=2.0))  # !!float 1e2, as the zoo writes
+    cfg = agent_config.load(path, "ppo")
+    assert cfg["n_timesteps"] == 100 and isinstance(cfg["n_timesteps"], int) and cfg["n_envs"] == 2

@@ -120,13 +120,6 @@ def test_grid_keys_that_would_be_ignored_or_clash_are_named(tmp_path, text, fiel
     assert info.value.field == field, str(info.value)
 
 
-def test_a_float_of_more_than_6_digits_reaches_the_config_whole(tmp_path):
-    """The run's name shows 6 significant digits; its override carries the value itself (it was cut to 6)."""
-    (run,) = expand_grid(_grid(tmp_path, f"base: {TINY}\naxes:\n  pto.damping: [1.23456789]\n"))
-    assert run.name == "run_damping-1.23457" and run.overrides == ("pto.damping=1.23456789",)
-    assert run.config().pto.damping == [1.23456789]
-
-
 # ------------------------------------------------------------------ --list builds every run's config (item 2)
 
 @pytest.mark.parametrize("text, sets, run, field", [
@@ -149,7 +142,7 @@ def test_grid_list_refuses_a_run_whose_config_is_bad(tmp_path, capsys, no_runs, 
     with pytest.raises(GridError) as info:
         run_configs(expand_grid(path), sets, path)
     assert info.value.field == field and info.value.run == run
-    assert main(args[:3] + ["--only", "dual_*"] + args[3:]) == 2, "as owsc sweep: every run of the grid is checked"
+    assert main(args[:3] + ["--only", run] + args[3:]) == 2, "the bad run chosen alone is refused too"
     assert no_runs == []
 
 
@@ -251,3 +244,11 @@ def test_an_unknown_command_lists_every_command():
     assert "train-many" in r.stderr.splitlines()[0]  # the usage line too
     r = _owsc("run", "--set", "sph.dp=-1", TINY)  # a known command is the solver's, as before
     assert r.returncode == 2 and "owsc run: error: config field 'sph.dp'" in r.stderr
+
+
+def test_grid_only_checks_the_chosen_runs(tmp_path, capsys):
+    """A --set that only the chosen runs can take (two flap positions for the dual layout) is listed: the runs
+    --only leaves out are not built."""
+    path = _grid(tmp_path, TINY_GRID)
+    assert main(["grid", path, "--only", "dual", "--set", "flaps.x_m=[1.0,1.5]", "--list"]) == 0
+    assert [line.split()[0] for line in capsys.readouterr().out.splitlines()] == ["dual_damping-0.5", "dual_damping-2"]

@@ -285,7 +285,7 @@ def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp
     captured = capsys.readouterr()
     assert [r["case"] for r in rows(out)] == CASES[:2]
     assert "4 cases (2 run now, 0 from the table, 2 left by the time budget)" in captured.out
-    assert "2 cases in 1 batch left; resume: owsc sweep" in captured.err and not (out / "batches").exists()
+    assert "left 2 cases in 1 batch, each too long for the time left when its turn came; resume: owsc sweep" in captured.err and not (out / "batches").exists()
     assert sweep.main(argv(out, cache)) == 0
     assert "4 cases (2 run now, 2 from the table), 0 diverged" in capsys.readouterr().out
     assert [r["case"] for r in rows(out)] == CASES

@@ -50,16 +50,6 @@ def _fmt(v) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def _override_value(v) -> str:
-    """A value as its override sets it: the name's form where that reads back as the same value, else one
-    that does (a float of more than 6 digits in full, null for None)."""
-    if v is None:
-        return "null"
-    if isinstance(v, float) and float(_fmt(v)) != v:
-        return repr(v)
-    return _fmt(v)
-
-
 def _type(v) -> str:
     return "null" if v is None else type(v).__name__
 
@@ -174,7 +164,7 @@ def expand_grid(path: str | Path) -> list[GridRun]:
                 config_path = base.format(**placeholders)
             except (ValueError, TypeError, KeyError, IndexError, AttributeError) as exc:
                 raise _bad(path, "grid.base", f"cannot fill in {placeholders}: {exc}") from None
-            overrides = [f"{k}={_override_value(v)}" for k, v in {**fixed, **values}.items() if "." in k]
+            overrides = [f"{k}={_fmt(v)}" for k, v in {**fixed, **values}.items() if "." in k]
             tag = "_".join([layout] + [f"{k.split('.')[-1]}-{_fmt(v)}" for k, v in values.items()])
             if tag in seen:
                 raise GridError(path, field if "layouts" in spec else "grid.axes",

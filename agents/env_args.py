@@ -100,17 +100,16 @@ def damping_range(spec: dict) -> tuple[float, float]:
 
 
 def check_new_out(parser, out) -> None:
-    """``parser.error`` naming ``--out`` where it is a file or a folder that is not empty (as
-    solver.running.output.prepare_run_dir would refuse it later, after the env is built)."""
+    """``parser.error`` naming ``--out`` where prepare_run_dir would refuse it later, after the env is built:
+    a file, or a folder that is not empty."""
     if out is None:
         return
-    from pathlib import Path
+    from solver.running.output import check_new_out as new_out
 
-    path = Path(out)
-    if path.exists() and not path.is_dir():
-        parser.error(f"argument --out: --out {path} is a file; give the path of a new (or empty) folder")
-    if path.is_dir() and any(path.iterdir()):
-        parser.error(f"argument --out: --out {path} already exists and is not empty; choose a new folder")
+    try:
+        new_out(out)
+    except FileExistsError as e:
+        parser.error(f"argument --out: {e}")
 
 
 def make_vector_env(spec: dict, num_envs: int, device, cache_dir):

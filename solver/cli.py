@@ -158,7 +158,8 @@ def cmd_grid(args) -> int:
     runs = [r for r in expand_grid(args.grid) if all(_name_matches(r.name, s) for s in args.only)]
     if not runs:
         raise ConfigError("--only", f"no run of {args.grid} matches {args.only}")
-    run_configs(runs, args.set, args.grid)  # each chosen run's config, validated: a GridError names the run and field
+    # each chosen run's config, validated (a GridError names the run and field), as the runs below use it
+    configs = dict(zip((r.name for r in runs), run_configs(runs, args.set + ["run.progress=false"], args.grid)))
     if args.list:
         for r in runs:
             print(r.name, "  owsc run", r.config_path, " ".join(f"--set {o}" for o in r.overrides + tuple(args.set)))
@@ -172,9 +173,8 @@ def cmd_grid(args) -> int:
     todo = {}  # name -> (config, warnings) of each run to do, its scene checked before any run
     for r in runs:
         if not (root / r.name / "summary.json").is_file():
-            cfg = load_config(r.config_path, list(r.overrides) + args.set + ["run.progress=false"])
             try:
-                todo[r.name] = cfg, check_scene(cfg)
+                todo[r.name] = configs[r.name], check_scene(configs[r.name])
             except ConfigError as exc:
                 raise GridError(args.grid, exc.field, str(exc), run=r.name) from None
     device = resolve_device(args.device)

@@ -133,6 +133,17 @@ def _topmost_missing(path: Path) -> Path | None:
     return top
 
 
+def check_new_out(out: str | Path) -> Path:
+    """``out`` as a Path where it is a new or empty folder (it is not made); FileExistsError naming --out
+    where it is a file or a folder that holds something."""
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise FileExistsError(f"--out {path} is a file; give the path of a new (or empty) folder")
+    if path.exists() and any(path.iterdir()):
+        raise FileExistsError(f"--out {path} already exists and is not empty; choose a new folder")
+    return path
+
+
 def prepare_run_dir(out: str | Path | None, name: str, root: str | Path = "runs") -> tuple[Path, Path | None]:
     """The run folder: ``out`` if given (must be new or empty), else runs/NAME/YYYYmmdd-HHMMSS[-k].
 
@@ -140,11 +151,7 @@ def prepare_run_dir(out: str | Path | None, name: str, root: str | Path = "runs"
     :func:`discard_run_dir` can take back what a failed start made.
     """
     if out is not None:
-        path = Path(out)
-        if path.exists() and not path.is_dir():
-            raise FileExistsError(f"--out {path} is a file; give the path of a new (or empty) folder")
-        if path.exists() and any(path.iterdir()):
-            raise FileExistsError(f"--out {path} already exists and is not empty; choose a new folder")
+        path = check_new_out(out)
         top = _topmost_missing(path)
         path.mkdir(parents=True, exist_ok=True)
         return path, top

@@ -75,11 +75,12 @@ name and renamed). The warm-up before a batch's first interval is not checkpoint
 (solver.running.calibration). A checkpoint is used only by the
 batch it was written for, on the same kind of device: rerun with the same ``--max-tanks``; checkpoints
 whose cases are all in the table are removed when a sweep ends. ``--time-budget-s S`` (local backend) starts
-no batch that would end past S s of wall time by the rate of the batches before it (agents.sweep_budget),
-but runs the next one in grid order that fits, so that a device call of fixed length ends between batches
-and wastes little of its length; the same command runs the rest. Exit codes: 0 done,
-1 a case diverged (its row says how), 2 bad input (``owsc sweep: error: ...`` naming the cause), 3 cases left
-by the time budget, 128 + N stopped by signal N.
+no batch that would end past S s of wall time by the rate of the batches before it, or before the first by
+that of the table's rows from the same card (agents.sweep_budget), but runs the next one in grid order that
+fits, so that a device call of fixed length ends between batches and wastes little of its length; the same
+command runs the rest. Exit codes: 0 done, 1 a case diverged (its row says how), 2 bad input
+(``owsc sweep: error: ...`` naming the cause; a time budget too short for every batch left is one), 3 cases
+left by the time budget, 128 + N stopped by signal N.
 """
 
 from __future__ import annotations
@@ -101,6 +102,7 @@ import numpy as np
 from .ray_tasks import add_backend_arguments, check_backend_arguments
 
 TABLE, CSV, META = "results.parquet", "results.csv", "sweep.json"
+EXIT_BAD_INPUT = 2  # argparse's code, and a time budget too short for every batch left
 EXIT_BUDGET = 3  # --time-budget-s left cases for another run of the same command
 
 
@@ -418,8 +420,8 @@ def _parser() -> argparse.ArgumentParser:
                         "control interval) so a killed sweep resumes it where it was")
     p.add_argument("--time-budget-s", type=float, default=None, metavar="S",
                    help="local backend: start no batch that would end past S s of this sweep's wall time, by the rate "
-                        "of its batches so far (the first always starts), but the next that fits; exit 3 with the "
-                        "cases left")
+                        "of its batches so far (before the first, of the table's rows from this card; with none the first "
+                        "always starts), but the next that fits; exit 3 with the cases left, 2 where none fits")
     p.add_argument("--cache-dir", default=None, help="warm-start and calibration cache (default $OWSC_CACHE or ~/.cache/owsc_env)")
     p.add_argument("--retry-diverged", action="store_true",
                    help="run the chosen cases whose rows in the table diverged again (e.g. after a fix); "
@@ -531,9 +533,11 @@ def main(argv: list[str] | None = None) -> int:
 
     budget, left = None, []  # left: the batches the time budget leaves for another sweep
     if args.time_budget_s is not None:
-        from .sweep_budget import TimeBudget
+        from .sweep_budget import TimeBudget, table_rate
 
-        budget = TimeBudget(args.time_budget_s, args.calibrate, args.cache_dir, start_s=started_s)
+        prior = table_rate(kept.values(), {c.name: c for c in cases}, args.device)
+        budget = TimeBudget(args.time_budget_s, args.calibrate, args.cache_dir, start_s=started_s,
+                            prior_s_per_work=prior[0] if prior else None)
     # Local: SIGTERM and SIGINT stop at a checkpoint. Ray: signals act as always, and a lost worker's
     # batch is retried whole (agents.sweep_ray).
     with (StopSignals() if args.backend == "local" else contextlib.nullcontext()) as stop:
@@ -577,6 +581,12 @@ def main(argv: list[str] | None = None) -> int:
         most = max(excluded, key=excluded.get)
         print(f"{len(excluded)} cases excluded fluid particles (checks.max_excluded_fraction), at most {excluded[most]} "
               f"({most}); the table's excluded_particles column has each")
+    if waiting and not ran and prior:
+        shortest = min(budget.seconds(budget.estimate(b, g)) for b, g in left)
+        print(f"owsc sweep: error: --time-budget-s {args.time_budget_s:g} s: no batch fits: the shortest of the "
+              f"{len(left)} left takes about {shortest:.0f} s at the rate of the {prior[1]} rows the table has "
+              f"from this card; give a budget above that", file=sys.stderr)
+        return EXIT_BAD_INPUT
     if waiting:
         print(f"owsc sweep: --time-budget-s {args.time_budget_s:g} s ({budget.elapsed_s():.0f} s so far) left {waiting} "
               f"cases in {len(left)} batch{'es' * (len(left) != 1)}, each too long for the time left when its turn came; "

@@ -5,9 +5,12 @@ A batch's work is its tanks x particles per tank x the sound-bound steps of its 
 these scenes), plus, where its layout's wave calibration is neither cached nor made earlier in this sweep,
 that calibration's runs of the empty tank, each weighted by the measured ratio of a run alone to a tank in a
 batch (grid_cost's reference case). The sweep's rate is its wall seconds so far over the work of the
-batches it ran; the next batch starts only if now + its work x that rate stays within the budget. The first
-batch always starts (nothing is measured yet), so a budget shorter than one batch runs one batch. A batch
-that does not fit is left for the next sweep and the sweep goes on to the next that does
+batches it ran; the next batch starts only if now + its work x that rate stays within the budget. Before
+the sweep's first batch the rate is that of the table's rows run on the same card (``table_rate``: a resumed
+sweep, e.g. the next device call of gpu_sweep_pieces.sh, knows its batches' cost from the calls before it),
+so a batch too long for the whole budget does not start to be cut off by the call's end. With no such rows
+(a new sweep, another card) the first batch always starts, so a budget shorter than one batch runs one
+batch. A batch that does not fit is left for the next sweep and the sweep goes on to the next that does
 (agents.sweep.local_batches).
 
 This is what fills a device call of fixed length with whole batches: a batch stopped by the call's end
@@ -16,6 +19,7 @@ would leave a checkpoint behind on a machine that is then given back.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -35,10 +39,14 @@ class BatchWork:
 class TimeBudget:
     """Decides, batch by batch, whether the next one fits in ``budget_s`` of wall time from its start."""
 
-    def __init__(self, budget_s: float, calibrate: bool, cache_dir=None, start_s: float | None = None):
-        """``start_s``: the time.perf_counter() the budget counts from (default now)."""
+    def __init__(self, budget_s: float, calibrate: bool, cache_dir=None, start_s: float | None = None,
+                 prior_s_per_work: float | None = None):
+        """``start_s``: the time.perf_counter() the budget counts from (default now). ``prior_s_per_work``:
+        seconds per unit of work before this sweep has run a batch (``table_rate``; None: the first batch
+        starts whatever its size)."""
         self.budget_s, self.calibrate, self.cache_dir = float(budget_s), bool(calibrate), cache_dir
         self.start_s = time.perf_counter() if start_s is None else float(start_s)
+        self.prior_s_per_work = prior_s_per_work
         self.work_done = 0.0
         self.calibrated: set[str] = set()  # calibration keys made in this sweep
 
@@ -58,15 +66,39 @@ class TimeBudget:
     def elapsed_s(self) -> float:
         return time.perf_counter() - self.start_s
 
+    def seconds(self, batch: BatchWork) -> float | None:
+        """The wall seconds ``batch`` should take at the rate measured so far, else the prior one (None: neither)."""
+        if self.work_done > 0:
+            return batch.work * self.elapsed_s() / self.work_done
+        return None if self.prior_s_per_work is None else batch.work * self.prior_s_per_work
+
     def fits(self, batch: BatchWork) -> bool:
-        """Whether ``batch`` ends within the budget at the rate measured so far (yes for the first)."""
-        if self.work_done <= 0:
-            return True
-        elapsed = self.elapsed_s()
-        return elapsed + batch.work * elapsed / self.work_done <= self.budget_s
+        """Whether ``batch`` ends within the budget (yes for the first where no rate is known)."""
+        seconds = self.seconds(batch)
+        return seconds is None or self.elapsed_s() + seconds <= self.budget_s
 
     def ran(self, batch: BatchWork) -> None:
         """Counts a finished batch (and its layout's calibration as made)."""
         self.work_done += batch.work
         if batch.calibration_key is not None:
             self.calibrated.add(batch.calibration_key)
+
+
+def table_rate(rows, cases, device: str) -> tuple[float, int] | None:
+    """(wall seconds per unit of work, rows used) of a sweep table's healthy ``rows`` run on ``device``'s card,
+    or None where there are none. ``cases``: case name -> its Case (the work of a row is that of its case's
+    config, as ``TimeBudget.estimate`` counts it); ``device``: a Warp device ("cuda", "cuda:0", "cpu"),
+    matched by its card's name against the rows' ``device`` ("cuda:0 (NVIDIA H200)")."""
+    import warp as wp
+
+    card = f"({wp.get_device(device).name})"
+    seconds = work = 0.0
+    used = 0
+    for r in rows:
+        case, wall = cases.get(r["case"]), r.get("wall_time_per_tank_s")
+        if (case is None or r.get("diverged") or not str(r.get("device") or "").endswith(card)
+                or wall is None or not math.isfinite(wall) or wall <= 0):
+            continue
+        particles, steps = grid_cost.tank_work(case.cfg)
+        seconds, work, used = seconds + wall, work + particles * steps, used + 1
+    return (seconds / work, used) if used else None

@@ -3,6 +3,7 @@ equals its tanks run alone; resume after SIGKILL; divergence rows; bad input (CP
 
 import json
 import math
+import re
 import signal
 import subprocess
 import sys
@@ -277,8 +278,9 @@ def test_retry_diverged_runs_only_the_diverged_cases_again(tmp_path, cache, caps
 
 
 def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp_path, cache, capsys):
-    """A budget shorter than one batch runs the first batch (nothing is measured before it) and stops before
-    the second with exit 3, its table whole and no checkpoint left; the same command then runs the second."""
+    """A new sweep's budget shorter than one batch runs the first batch (nothing is measured before it) and
+    stops before the second with exit 3, its table whole and no checkpoint left; the same command then refuses
+    to start a batch it now knows is too long, and without the budget runs the second."""
     out = tmp_path / "sweep"
     args = argv(out, cache, "--time-budget-s", "0.5")
     assert sweep.main(args) == sweep.EXIT_BUDGET
@@ -286,6 +288,14 @@ def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp
     assert [r["case"] for r in rows(out)] == CASES[:2]
     assert "4 cases (2 run now, 0 from the table, 2 left by the time budget)" in captured.out
     assert "left 2 cases in 1 batch, each too long for the time left when its turn came; resume: owsc sweep" in captured.err and not (out / "batches").exists()
+    # Resumed with the same short budget, the sweep knows the batch's cost from the table's rows of this card:
+    # it starts no batch to be cut off, and says what budget the batch left needs (bad input: no rerun helps).
+    before = (out / sweep.TABLE).read_bytes()
+    assert sweep.main(args) == sweep.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert re.search(r"--time-budget-s 0.5 s: no batch fits: the shortest of the 1 left takes about \d+ s at the "
+                     r"rate of the 2 rows the table has from this card; give a budget above that", err), err
+    assert (out / sweep.TABLE).read_bytes() == before
     assert sweep.main(argv(out, cache)) == 0
     assert "4 cases (2 run now, 2 from the table), 0 diverged" in capsys.readouterr().out
     assert [r["case"] for r in rows(out)] == CASES
@@ -333,6 +343,30 @@ def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
     # at the rate of the batch it ran (its work over the seconds since the budget began): a batch 1e9 times
     # larger ends past 60 s, one 1e9 times smaller within them
     assert not budget.fits(BatchWork(first.work * 1e9, None)) and budget.fits(BatchWork(first.work * 1e-9, None))
+
+
+def test_time_budget_takes_the_rate_of_the_tables_rows_from_the_same_card_before_its_first_batch():
+    """table_rate: the seconds per unit of work of the healthy rows run on the device's card (rows of another card,
+    diverged ones, rows without a time and cases not in the sweep left out); with it the first batch starts only
+    if it fits, without it always."""
+    from agents.sweep_budget import BatchWork, TimeBudget, table_rate
+    from solver.studies import grid_cost
+
+    cfg = load_config("configs/tiny/single_flap.yaml")
+    cases = {n: sweep.Case(n, "single", "configs/tiny/single_flap.yaml", [], cfg, 0.5) for n in "abcdef"}
+    particles, steps = grid_cost.tank_work(cfg)
+    row = lambda case, wall, device="cpu (CPU)", diverged=False: {
+        "case": case, "wall_time_per_tank_s": wall, "device": device, "diverged": diverged}
+    rows = [row("a", 2.0), row("b", 4.0), row("c", 100.0, device="cuda:0 (NVIDIA H100 80GB HBM3)"),
+            row("d", 100.0, diverged=True), row("e", None), row("f", float("nan")), row("z", 100.0)]
+    rate, used = table_rate(rows, cases, "cpu")
+    assert used == 2 and rate == pytest.approx(6.0 / (2 * particles * steps))
+    assert table_rate(rows[2:], cases, "cpu") is None
+    tank = BatchWork(particles * steps, None)
+    assert TimeBudget(60, False, prior_s_per_work=rate).seconds(tank) == pytest.approx(3.0)
+    assert TimeBudget(60, False, prior_s_per_work=rate).fits(tank)
+    assert not TimeBudget(2.5, False, prior_s_per_work=rate).fits(tank)
+    assert TimeBudget(2.5, False).fits(tank) and TimeBudget(2.5, False).seconds(tank) is None
 
 
 @pytest.fixture(scope="module")

@@ -23,12 +23,12 @@ def user_kernel_cache() -> str:
     return os.path.dirname(wp.config.kernel_cache_dir)
 
 
-def piece(store: Path, out: Path, work: Path, **env_vars: str) -> subprocess.CompletedProcess:
-    """One call of the script with a budget shorter than a batch: it runs one batch and stops (exit 3) if
-    cases are left, or exits 0 when that batch was the last. env_vars: KERNELS, KERNELS_IN."""
+def piece(store: Path, out: Path, work: Path, budget_s: str = "0.5", **env_vars: str) -> subprocess.CompletedProcess:
+    """One call of the script. Its default budget is shorter than a batch: a new sweep runs one batch and stops
+    (exit 3) if cases are left, or exits 0 when that batch was the last. env_vars: KERNELS, KERNELS_IN."""
     env = {**os.environ, "DEVICE": "cpu", "OUT": str(out), "WORK": str(work), "KERNELS": user_kernel_cache(),
            "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}", **env_vars}
-    return subprocess.run(["bash", "benchmarks/gpu_sweep_pieces.sh", str(store), GRID, "0.5", *OPTIONS],
+    return subprocess.run(["bash", "benchmarks/gpu_sweep_pieces.sh", str(store), GRID, budget_s, *OPTIONS],
                           env=env, capture_output=True, text=True, timeout=600)
 
 
@@ -50,8 +50,9 @@ def test_a_call_on_a_warm_machine_resumes_from_its_own_folder(tmp_path):
     first = piece(store, tmp_path / "out1", work)
     assert first.returncode == 3, first.stdout + first.stderr
     assert cases(tmp_path / "out1") == ["single_damping-0.5"]
-    # STORE is left as it was (the first call's files not copied in): the second call resumes from WORK.
-    second = piece(store, tmp_path / "out2", work)
+    # STORE is left as it was (the first call's files not copied in): the second call resumes from WORK (with
+    # a budget for the batch left: a resumed sweep knows its batches' cost from the first call's row)
+    second = piece(store, tmp_path / "out2", work, budget_s="600")
     assert second.returncode == 0, second.stdout + second.stderr
     assert "resuming from" in second.stdout
     assert "2 cases (1 run now, 1 from the table), 0 diverged" in (tmp_path / "out2" / "sweep.log").read_text()

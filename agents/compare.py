@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from . import env_args, search
+from .device_arg import check_device
 
 SEARCH_SPECS = ("best-constant", "best-switched")
 
@@ -177,6 +178,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"argument --policy: {e}")
     search.check_grid_arguments(args, parser)  # --count, --factors, --centre: as owsc search
     env_args.check_flags(args, parser)
+    check_device(args, parser)
     env_args.check_new_out(parser, args.out)
     from solver.running import output
 

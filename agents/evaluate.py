@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from . import resumable
+from .device_arg import check_device
 from .ray_tasks import add_backend_arguments, check_backend_arguments
 
 POLICIES = ("constant", "classical")  # or a run folder of owsc train
@@ -92,6 +93,7 @@ def _check(args, parser) -> None:
         if getattr(args, name) < 1:
             parser.error(f"argument --{name.replace('_', '-')}: must be >= 1, got {getattr(args, name)}")
     check_backend_arguments(args, parser)
+    check_device(args, parser)
 
 
 def period_window_power(t_s: np.ndarray, energy_j: np.ndarray, period_s: float) -> tuple[np.ndarray, list[float]]:

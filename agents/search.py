@@ -37,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from . import env_args, resumable
+from .device_arg import check_device
 
 DEFAULT_FACTORS = (0.25, 0.5, 1.0, 2.0, 4.0)
 
@@ -224,6 +225,7 @@ def main(argv: list[str] | None = None) -> int:
     if not (math.isfinite(args.checkpoint_every_s) and args.checkpoint_every_s >= 0):
         parser.error(f"argument --checkpoint-every-s: must be finite and >= 0, got {args.checkpoint_every_s}")
     env_args.check_flags(args, parser)
+    check_device(args, parser)
     from solver.running import output
 
     from solver.running.warp_log import set_warp_log_level

@@ -99,6 +99,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .device_arg import check_device
 from .ray_tasks import add_backend_arguments, check_backend_arguments
 
 TABLE, CSV, META = "results.parquet", "results.csv", "sweep.json"
@@ -498,6 +499,7 @@ def main(argv: list[str] | None = None) -> int:
         more = f" and {n} more layout{'s' * (n > 1)}" if n else ""
         print(f"owsc sweep: warning: case {names[0]}{more}: {text}", file=sys.stderr)
     check_backend_arguments(args, parser)
+    check_device(args, parser)
     out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
     command = "owsc sweep " + shlex.join(argv)
     _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s, args.calibrate),

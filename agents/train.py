@@ -31,6 +31,7 @@ import numpy as np
 import yaml
 
 from . import agent_config
+from .device_arg import check_device
 from .run_folder import CHECKPOINTS, CONFIG, MODEL, VECNORMALIZE
 
 DEFAULT_AGENT_CONFIG = "configs/agents/owsc.yaml"
@@ -248,6 +249,7 @@ def main(argv: list[str] | None = None) -> int:
     from solver.running.warp_log import set_warp_log_level
 
     set_warp_log_level()  # no module-load chatter unless $OWSC_WARP_LOG=info
+    check_device(args, parser)
     problem = torch_device_problem(args.torch_device)
     if problem:
         parser.error(f"argument --torch-device: {problem}")

@@ -7,7 +7,7 @@ class ConfigError(ValueError):
     """A configuration value is invalid; ``field`` is its dotted path (e.g. ``sph.dp``)."""
 
     def __init__(self, field: str, message: str):
-        self.field = field
+        self.field, self.message = field, message
         super().__init__(f"config field '{field}': {message}")
 
 

@@ -123,7 +123,7 @@ def load_cases(grid: Path, sets: list[str]) -> list[Case]:
 
     from solver.config import load_config
     from solver.errors import ConfigError
-    from solver.running.grid import expand_grid
+    from solver.running.grid import expand_grid, where_paths_are_read
 
     runs = expand_grid(grid)
     layouts = list((yaml.safe_load(grid.read_text()).get("layouts") or {"run": None}))
@@ -132,7 +132,7 @@ def load_cases(grid: Path, sets: list[str]) -> list[Case]:
         try:
             cfg = load_config(r.config_path, list(r.overrides) + sets)
         except ConfigError as e:
-            raise ValueError(f"case {r.name}: {e}") from None
+            raise ValueError(f"case {r.name}: {e}{where_paths_are_read(r.config_path)}") from None
         if cfg.case != "waves" or cfg.flaps.count < 1:
             raise ValueError(f"case {r.name}: needs a wave scene with flaps, got case {cfg.case!r} with {cfg.flaps.count} flaps")
         if len(set(cfg.pto.damping)) != 1:

@@ -252,3 +252,20 @@ def test_grid_only_checks_the_chosen_runs(tmp_path, capsys):
     path = _grid(tmp_path, TINY_GRID)
     assert main(["grid", path, "--only", "dual", "--set", "flaps.x_m=[1.0,1.5]", "--list"]) == 0
     assert [line.split()[0] for line in capsys.readouterr().out.splitlines()] == ["dual_damping-0.5", "dual_damping-2"]
+
+
+def test_a_relative_base_not_found_says_where_it_was_read_from(tmp_path, monkeypatch, capsys, no_runs):
+    """A grid's base path is read from the working directory: run elsewhere than the repository root,
+    owsc grid and owsc sweep say so beside "config file not found" (a file that is there gets no hint)."""
+    from agents import sweep
+
+    path = _grid(tmp_path, TINY_GRID.replace(TINY, "configs/tiny/single_flap.yaml"))
+    monkeypatch.chdir(tmp_path)
+    assert main(["grid", path, "--list"]) == 2
+    hint = f"config file not found (a grid's base path is read from the working directory, {tmp_path}, not from the grid file's folder)"
+    assert hint in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        sweep.main([path, "--out", str(tmp_path / "sweep"), "--no-progress"])
+    assert info.value.code == 2 and hint in capsys.readouterr().err and not (tmp_path / "sweep").exists()
+    monkeypatch.chdir(ROOT)
+    assert main(["grid", path, "--list"]) == 0 and "working directory" not in capsys.readouterr().err

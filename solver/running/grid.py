@@ -178,6 +178,14 @@ def expand_grid(path: str | Path) -> list[GridRun]:
     return runs
 
 
+def where_paths_are_read(config_path: str) -> str:
+    """A hint for a run's config file that is not there: a grid's ``base`` is read from the working
+    directory, not from the grid file's folder ("" where the file exists)."""
+    if Path(config_path).is_file():
+        return ""
+    return f" (a grid's base path is read from the working directory, {Path.cwd()}, not from the grid file's folder)"
+
+
 def run_configs(runs: list[GridRun], sets: list[str] | tuple[str, ...] = (), grid="grid") -> list[Config]:
     """Each run's config with ``sets`` (KEY=VALUE, as ``--set``) on top, validated by load_config (no scene is
     built); a GridError naming ``grid``, the first bad run and its config field."""
@@ -186,5 +194,5 @@ def run_configs(runs: list[GridRun], sets: list[str] | tuple[str, ...] = (), gri
         try:
             out.append(load_config(r.config_path, list(r.overrides) + list(sets)))
         except ConfigError as exc:
-            raise GridError(grid, exc.field, str(exc), run=r.name) from None
+            raise GridError(grid, exc.field, str(exc) + where_paths_are_read(r.config_path), run=r.name) from None
     return out

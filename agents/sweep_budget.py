@@ -4,7 +4,9 @@ A batch's work is its tanks x particles per tank x the sound-bound steps of its 
 (solver.studies.grid_cost.tank_work: the run's simulated time over CFL h / c0, which sets the step of
 these scenes), plus, where its layout's wave calibration is neither cached nor made earlier in this sweep,
 that calibration's runs of the empty tank, each weighted by the measured ratio of a run alone to a tank in a
-batch (grid_cost's reference case). The sweep's rate is its wall seconds so far over the work of the
+batch (grid_cost's reference case): grid_cost's two runs, or one where a sibling tank's calibration (the
+same empty tank up to its length) is cached or made earlier in this sweep, its factor then being the
+first guess (every such calibration of the paper grid so far took one run). The sweep's rate is its wall seconds so far over the work of the
 batches it ran; the next batch starts only if now + its work x that rate stays within the budget. Before
 the sweep's first batch the rate is that of the table's rows run on the same card (``table_rate``: a resumed
 sweep, e.g. the next device call of gpu_sweep_pieces.sh, knows its batches' cost from the calls before it),
@@ -23,7 +25,7 @@ import math
 import time
 from dataclasses import dataclass
 
-from solver.running.calibration import result_path
+from solver.running.calibration import TOLERANCE, result_path, sibling_calibration
 from solver.studies import grid_cost
 
 # Seconds of a calibration run alone per second of one tank in a batch, at equal particles and steps.
@@ -34,6 +36,7 @@ CALIBRATION_OVER_BATCHED = grid_cost.REFERENCE_CALIBRATION_RUN_S / grid_cost.REF
 class BatchWork:
     work: float  # tank particle-steps at the batched rate, its calibration included where it runs one
     calibration_key: str | None  # the layout's calibration (None: not calibrated or too short to be)
+    upstream_key: str | None = None  # the key it shares with its sibling tanks (calibration.upstream_key)
 
 
 class TimeBudget:
@@ -49,19 +52,25 @@ class TimeBudget:
         self.prior_s_per_work = prior_s_per_work
         self.work_done = 0.0
         self.calibrated: set[str] = set()  # calibration keys made in this sweep
+        self.calibrated_upstream: set[str] = set()  # and the sibling keys they share
 
     def estimate(self, batch, group) -> BatchWork:
         """The work of ``batch`` (cases of ``group``, one layout)."""
         particles, steps = grid_cost.tank_work(group[0].cfg)
-        work, key = len(batch) * particles * steps, None
+        work, key, upstream = len(batch) * particles * steps, None, None
         if self.calibrate:
-            calibration = grid_cost.calibration_work(group[0].cfg)
+            calibration = grid_cost.calibration_plan(group[0].cfg)
             if calibration is not None:
-                key = calibration[0]
+                key, run_work, upstream = calibration
                 # a cached result counts as made (calibrate() may still run again under a stricter tolerance)
                 if key not in self.calibrated and not result_path(key, self.cache_dir).is_file():
-                    work += grid_cost.CALIBRATION_RUNS * CALIBRATION_OVER_BATCHED * calibration[1]
-        return BatchWork(work, key)
+                    work += self.calibration_runs(upstream) * CALIBRATION_OVER_BATCHED * run_work
+        return BatchWork(work, key, upstream)
+
+    def calibration_runs(self, upstream: str) -> int:
+        """Runs a calibration not yet made should take: one where a sibling's factor is its first guess."""
+        sibling = upstream in self.calibrated_upstream or sibling_calibration(upstream, self.cache_dir, TOLERANCE)
+        return grid_cost.SIBLING_CALIBRATION_RUNS if sibling else grid_cost.CALIBRATION_RUNS
 
     def elapsed_s(self) -> float:
         return time.perf_counter() - self.start_s
@@ -82,6 +91,7 @@ class TimeBudget:
         self.work_done += batch.work
         if batch.calibration_key is not None:
             self.calibrated.add(batch.calibration_key)
+            self.calibrated_upstream.add(batch.upstream_key)
 
 
 def table_rate(rows, cases, device: str) -> tuple[float, int] | None:

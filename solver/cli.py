@@ -14,6 +14,7 @@ from pathlib import Path
 
 from .config import load_config, reference_table
 from .errors import ConfigError, RunStopped, SimulationDiverged
+from .running import calibration
 from .running.warp_log import set_warp_log_level
 
 
@@ -294,7 +295,8 @@ def main(argv: list[str] | None = None, other_commands: tuple[str, ...] = ()) ->
     cal.add_argument("config", help="a waves config (its flaps are taken out for the calibration runs)")
     cal.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override (repeatable)")
     cal.add_argument("--device", default=None, help="cpu or cuda (default: cuda when present, else cpu)")
-    cal.add_argument("--tolerance", type=float, default=0.02, help="relative height error to reach (default 0.02)")
+    cal.add_argument("--tolerance", type=float, default=calibration.TOLERANCE,
+                     help=f"relative height error to reach (default {calibration.TOLERANCE:g})")
     cal.add_argument("--max-iterations", type=int, default=3, help="runs at most (default 3)")
     cal.add_argument("--cache-dir", default=None, help="where calibrations are kept (default $OWSC_CACHE or ~/.cache/owsc_env)")
     cal.set_defaults(func=cmd_calibrate)

@@ -345,6 +345,38 @@ def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
     assert not budget.fits(BatchWork(first.work * 1e9, None)) and budget.fits(BatchWork(first.work * 1e-9, None))
 
 
+def test_time_budget_counts_one_run_for_a_calibration_whose_sibling_is_made(tmp_path):
+    """A layout whose sibling tank (the same empty tank up to its length: here the pair beside the single flap)
+    is calibrated, in this sweep or in the cache, starts from the sibling's factor: one run, not two."""
+    import json
+
+    from agents.sweep_budget import CALIBRATION_OVER_BATCHED, TimeBudget
+    from solver.running.calibration import cache_key, empty_tank_config, result_path
+    from solver.studies import grid_cost
+
+    tiny = "configs/tiny/single_flap.yaml"
+    single = load_config(tiny, ["run.duration_s=6"])
+    dual = load_config(tiny, ["run.duration_s=6", "flaps.count=2", "flaps.spacing_wavelengths=0.5"])
+    groups = [[sweep.Case(name, name, tiny, [], cfg, 0.5)] for name, cfg in (("single", single), ("dual", dual))]
+    (s_key, _, s_up), (d_key, d_run, d_up) = grid_cost.calibration_plan(single), grid_cost.calibration_plan(dual)
+    assert s_up == d_up and s_key != d_key  # siblings, with calibrations of their own
+    d_particles, d_steps = grid_cost.tank_work(dual)
+    plain = d_particles * d_steps
+    runs = lambda n: plain + n * CALIBRATION_OVER_BATCHED * d_run
+    budget = TimeBudget(60, calibrate=True, cache_dir=tmp_path)
+    assert budget.estimate(groups[1], groups[1]).work == pytest.approx(runs(grid_cost.CALIBRATION_RUNS))
+    budget.ran(budget.estimate(groups[0], groups[0]))  # the single flap's layout calibrated in this sweep
+    assert budget.estimate(groups[1], groups[1]).work == pytest.approx(runs(grid_cost.SIBLING_CALIBRATION_RUNS))
+    # in the cache (a converged calibration, as calibrate() stores it), for a new sweep
+    empty = empty_tank_config(single)
+    assert cache_key(empty) == s_key
+    result_path(s_key, tmp_path).parent.mkdir(parents=True)
+    result_path(s_key, tmp_path).write_text(json.dumps({"key": s_key, "converged": True, "tolerance": 0.02, "factor": 1.0,
+                                                        "empty_tank": empty.to_dict()}))
+    fresh = TimeBudget(60, calibrate=True, cache_dir=tmp_path)
+    assert fresh.estimate(groups[1], groups[1]).work == pytest.approx(runs(grid_cost.SIBLING_CALIBRATION_RUNS))
+
+
 def test_time_budget_takes_the_rate_of_the_tables_rows_from_the_same_card_before_its_first_batch():
     """table_rate: the seconds per unit of work of the healthy rows run on the device's card (rows of another card,
     diverged ones, rows without a time and cases not in the sweep left out); with it the first batch starts only

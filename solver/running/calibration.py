@@ -44,6 +44,7 @@ from . import output
 
 FORMAT = "solver.calibration/1"
 KEY_HEX_DIGITS = 20  # a cache key: the first hex digits of the sha256 of what fixes the calibration
+TOLERANCE = 0.02  # |measured / target - 1| a calibration converges to by default (owsc sweep --calibrate uses it)
 # The scales the iteration may try: from 0.2 to the config's own cap on waves.generation_height_scale.
 SCALE_RANGE = (0.2, next(f.metadata["le"] for f in dataclasses.fields(WavesConfig) if f.name == "generation_height_scale"))
 # The run knobs that change how fast a run goes, not its wave: the calibration runs take the case's, and
@@ -185,7 +186,7 @@ def _measured_height(summary: dict, kind: str) -> float | None:
     return float(value) if value is not None else None
 
 
-def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | None = None, tolerance: float = 0.02,
+def calibrate(cfg: Config, device: str | None = None, cache_dir: str | Path | None = None, tolerance: float = TOLERANCE,
               max_iterations: int = 3, log=print) -> Calibration:
     """The calibration of ``cfg``'s wave in its tank (see the module docstring); from the cache when it
     holds one for the same empty tank that converged to ``tolerance`` or better (or was not converged

@@ -13,8 +13,9 @@ at the measured calibration's rate, once for the batches whose empty tank has th
 (solver.running.calibration.cache_key: the four shapes of a layout share one); ``None`` where the runs are
 too short to calibrate. A calibration whose sibling tank (the same empty tank up to its length: the dual
 layouts of a condition after its single one) comes earlier in the grid starts from that sibling's factor
-and is counted as ``--sibling-calibration-runs`` runs (default 1: the guess lands within tolerance at once;
-an expectation until the grid's dual layouts are calibrated, not a measurement).
+and is counted as ``--sibling-calibration-runs`` runs (default 1: the guess lands within tolerance at once,
+as it did in all 12 such calibrations of WC1-5's dual layouts, at -0.34 to -1.33 % of H, against two runs
+for each of the 9 made without a sibling; benchmarks/RESULTS.md, session 50).
 
 The defaults are the measured WC4 case (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15"):
 rectangular single flap, H/dp 15, DBC walls, one H100: 81,081 particles, 106,970 steps, 25.28 s a tank in
@@ -57,7 +58,7 @@ REFERENCE_STEPS = 106_970
 REFERENCE_TANK_S = 25.28  # GPU seconds a tank, six tanks in one batch (H100)
 REFERENCE_CALIBRATION_RUN_S = 44.5  # GPU seconds of one empty-tank run, alone (H100)
 CALIBRATION_RUNS = 2  # runs a layout's calibration takes: two in every measured case (RESULTS.md, the WC4 sweeps)
-SIBLING_CALIBRATION_RUNS = 1  # runs where a sibling tank's factor is the first guess (expected, not yet measured)
+SIBLING_CALIBRATION_RUNS = 1  # runs where a sibling tank's factor is the first guess (12 of 12 in the paper grid so far)
 
 
 def sound_bound_steps(cfg, cfl: float | None = None) -> float:
@@ -82,11 +83,11 @@ def tank_work(cfg, cfl: float | None = None) -> tuple[int, float]:
 def calibration_work(cfg, cfl: float | None = None) -> tuple[str, float] | None:
     """(calibration cache key, particles x sound-bound steps of one run of the empty tank) of a case, or
     None where its runs are too short to calibrate."""
-    calibration = _calibration(cfg, cfl)
+    calibration = calibration_plan(cfg, cfl)
     return calibration[:2] if calibration else None
 
 
-def _calibration(cfg, cfl: float | None = None) -> tuple[str, float, str] | None:
+def calibration_plan(cfg, cfl: float | None = None) -> tuple[str, float, str] | None:
     """calibration_work's pair and the key the case's calibration shares with its sibling tanks
     (calibration.upstream_key), from one empty tank; None where the runs are too short to calibrate."""
     try:
@@ -128,7 +129,7 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     for key, runs in batches.items():
         cfg = load_config(key[0], list(key[1]) + list(overrides))
         particles, bound_steps = tank_work(cfg, cfl)
-        laid_out.append((runs, particles, step_factor * bound_steps, _calibration(cfg, cfl) if calibration_runs else None))
+        laid_out.append((runs, particles, step_factor * bound_steps, calibration_plan(cfg, cfl) if calibration_runs else None))
     made = {c[0] for runs, _, _, c in laid_out if c is not None and done and any(r.name in done for r in runs)}
     # a cached calibration counts as made, as owsc sweep's time budget counts it
     cached = set() if cache_dir is None else {c[0] for *_, c in laid_out

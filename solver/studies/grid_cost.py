@@ -14,8 +14,8 @@ at the measured calibration's rate, once for the batches whose empty tank has th
 too short to calibrate. A calibration whose sibling tank (the same empty tank up to its length: the dual
 layouts of a condition after its single one) comes earlier in the grid starts from that sibling's factor
 and is counted as ``--sibling-calibration-runs`` runs (default 1: the guess lands within tolerance at once,
-as it did in all 12 such calibrations of WC1-5's dual layouts, at -0.34 to -1.33 % of H, against two runs
-for each of the 9 made without a sibling; benchmarks/RESULTS.md, session 50).
+as it did in all 13 such calibrations of WC1-5's dual layouts, at -0.34 to -1.33 % of H, against two runs
+for each of the 8 made without a sibling; benchmarks/RESULTS.md, session 50).
 
 The defaults are the measured WC4 case (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15"):
 rectangular single flap, H/dp 15, DBC walls, one H100: 81,081 particles, 106,970 steps, 25.28 s a tank in
@@ -58,7 +58,7 @@ REFERENCE_STEPS = 106_970
 REFERENCE_TANK_S = 25.28  # GPU seconds a tank, six tanks in one batch (H100)
 REFERENCE_CALIBRATION_RUN_S = 44.5  # GPU seconds of one empty-tank run, alone (H100)
 CALIBRATION_RUNS = 2  # runs a layout's calibration takes: two in every measured case (RESULTS.md, the WC4 sweeps)
-SIBLING_CALIBRATION_RUNS = 1  # runs where a sibling tank's factor is the first guess (12 of 12 in the paper grid so far)
+SIBLING_CALIBRATION_RUNS = 1  # runs where a sibling tank's factor is the first guess (13 of 13 in the paper grid so far)
 
 
 def sound_bound_steps(cfg, cfl: float | None = None) -> float:

@@ -29,7 +29,7 @@ before w (runs shorter than 2 T + w), it begins at w.
 
 Calibration (``--calibrate``): before a layout's first batch, solver.running.calibration runs its
 tank without flaps and scales the paddle's design height until the wave at the structure position
-(where the first flap stands) is within 2 % of the target, in at most 3 runs, cached per wave, dp and
+(where the first flap stands) is within 2 % (calibration.TOLERANCE) of the target, in at most 3 runs, cached per wave, dp and
 tank; every case of the layout then runs with that ``waves.generation_height_scale``. The rows carry
 ``calibration_factor`` and ``incident_height_measured_m`` (null without --calibrate); the capture
 factors stay against the target wave, which the measured one then matches to 2 % (to 4 % in power).
@@ -98,6 +98,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from solver.running.calibration import TOLERANCE
 
 from .device_arg import check_device
 from .ray_tasks import add_backend_arguments, check_backend_arguments
@@ -360,7 +362,7 @@ def run_layout_batch(batch: list[Case], group: list[Case], settings: dict, stop=
             stop_here(e.signal_name)
         if not calibration.converged:
             print(f"warning: {first.name}'s wave calibrated to {100 * calibration.error:+.1f} % of its target "
-                  f"(not within 2 % after {len(calibration.iterations)} runs); its rows carry the best factor",
+                  f"(not within {100 * TOLERANCE:g} % after {len(calibration.iterations)} runs); its rows carry the best factor",
                   file=sys.stderr)
         if stop is not None and stop.received is not None:  # received in the calibration's last sample
             stop_here(stop.received)
@@ -412,7 +414,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="config override for every case, as for owsc run")
     p.add_argument("--calibrate", action="store_true",
-                   help="scale each layout's paddle so the empty tank's wave at the structure is within 2 %% of the target "
+                   help=f"scale each layout's paddle so the empty tank's wave at the structure is within {100 * TOLERANCE:g} %% of the target "
                         "(solver.running.calibration; cached per wave, dp and tank)")
     add_backend_arguments(p, "local: the batches one after another here (default); ray: each batch a Ray task on one GPU "
                              "(--device cuda) or one CPU (pip install -e '.[ray]')")
@@ -499,7 +501,7 @@ def main(argv: list[str] | None = None) -> int:
         more = f" and {n} more layout{'s' * (n > 1)}" if n else ""
         print(f"owsc sweep: warning: case {names[0]}{more}: {text}", file=sys.stderr)
     check_backend_arguments(args, parser)
-    check_device(args, parser)
+    check_device(args, parser, ray_workers_only=True)
     out = Path(args.out) if args.out else Path("runs/sweep") / grid.stem
     command = "owsc sweep " + shlex.join(argv)
     _open_out(out, {"grid": str(grid), "grid_hash": grid_hash(cases, args.control_interval_s, args.calibrate),
@@ -585,9 +587,11 @@ def main(argv: list[str] | None = None) -> int:
               f"({most}); the table's excluded_particles column has each")
     if waiting and not ran and prior:
         shortest = min(budget.seconds(budget.estimate(b, g)) for b, g in left)
+        needed = budget.elapsed_s() + shortest  # the seconds this sweep took to get here count too
         print(f"owsc sweep: error: --time-budget-s {args.time_budget_s:g} s: no batch fits: the shortest of the "
               f"{len(left)} left takes about {shortest:.0f} s at the rate of the {prior[1]} rows the table has "
-              f"from this card; give a budget above that", file=sys.stderr)
+              f"from this card, after {budget.elapsed_s():.0f} s of start-up; give a budget above {math.ceil(needed)} s, "
+              f"or a smaller --max-tanks (now {args.max_tanks}) for shorter batches", file=sys.stderr)
         return EXIT_BAD_INPUT
     if waiting:
         print(f"owsc sweep: --time-budget-s {args.time_budget_s:g} s ({budget.elapsed_s():.0f} s so far) left {waiting} "

@@ -135,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     from .train import SEED_MAX, torch_device_problem
 
     check_backend_arguments(args, parser)
-    check_device(args, parser)
+    check_device(args, parser, ray_workers_only=True)
     if len(set(args.seeds)) != len(args.seeds):
         parser.error(f"argument --seeds: repeated seed in {args.seeds}")
     bad_seeds = [s for s in args.seeds if not 0 <= s <= SEED_MAX]

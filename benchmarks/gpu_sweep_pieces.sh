@@ -15,10 +15,10 @@
 # the first four into STORE and commit them before the next call (one on a warm machine resumes from its own
 # folder, below). The sweep runs on ${DEVICE:-cuda}. Exit codes are
 # owsc sweep's: 3 cases are left for the next call, 0 none are, 1 none are and some diverged (their rows
-# say how), 2 bad input (among it a BUDGET_S too short for every batch left, by the rate of STORE's rows from
-# the same card: the sweep then runs none and names the time the shortest needs), 143 stopped by the hard
-# stop. --retry-diverged runs every diverged row again on every call that has it: give it to one call, not
-# to all.
+# say how), 2 bad input (among it a BUDGET_S too short for every batch left, by the rate of the sweep's
+# rows from the same card, STORE's or WORK's on a warm machine: the sweep then runs none and names the
+# budget it needs), 143 stopped by the hard stop. --retry-diverged runs every diverged row again on every
+# call that has it: give it to one call, not to all.
 # On a machine still warm from an earlier call, the sweep resumes from that call's own folder (WORK,
 # default /tmp/sweep_pieces) where it was made for the same STORE, GRID and options and holds every case
 # STORE holds: a call made before the last one's files were copied into STORE repeats none of its cases.

@@ -293,8 +293,10 @@ def test_time_budget_ends_between_batches_and_the_same_command_runs_the_rest(tmp
     before = (out / sweep.TABLE).read_bytes()
     assert sweep.main(args) == sweep.EXIT_BAD_INPUT
     err = capsys.readouterr().err
-    assert re.search(r"--time-budget-s 0.5 s: no batch fits: the shortest of the 1 left takes about \d+ s at the "
-                     r"rate of the 2 rows the table has from this card; give a budget above that", err), err
+    said = re.search(r"--time-budget-s 0.5 s: no batch fits: the shortest of the 1 left takes about (\d+) s at the "
+                     r"rate of the 2 rows the table has from this card, after (\d+) s of start-up; give a budget above "
+                     r"(\d+) s, or a smaller --max-tanks \(now \d+\) for shorter batches", err)
+    assert said and int(said[3]) >= int(said[1]) + int(said[2]) - 1, err
     assert (out / sweep.TABLE).read_bytes() == before
     assert sweep.main(argv(out, cache)) == 0
     assert "4 cases (2 run now, 2 from the table), 0 diverged" in capsys.readouterr().out
@@ -347,7 +349,8 @@ def test_time_budget_counts_a_calibration_not_yet_made(tmp_path):
 
 def test_time_budget_counts_one_run_for_a_calibration_whose_sibling_is_made(tmp_path):
     """A layout whose sibling tank (the same empty tank up to its length: here the pair beside the single flap)
-    is calibrated, in this sweep or in the cache, starts from the sibling's factor: one run, not two."""
+    has a converged calibration in the cache (made earlier in this sweep or before) starts from the sibling's
+    factor: one run, not two; a sibling that did not converge is no first guess."""
     import json
 
     from agents.sweep_budget import CALIBRATION_OVER_BATCHED, TimeBudget
@@ -357,24 +360,22 @@ def test_time_budget_counts_one_run_for_a_calibration_whose_sibling_is_made(tmp_
     tiny = "configs/tiny/single_flap.yaml"
     single = load_config(tiny, ["run.duration_s=6"])
     dual = load_config(tiny, ["run.duration_s=6", "flaps.count=2", "flaps.spacing_wavelengths=0.5"])
-    groups = [[sweep.Case(name, name, tiny, [], cfg, 0.5)] for name, cfg in (("single", single), ("dual", dual))]
+    group = [sweep.Case("dual", "dual", tiny, [], dual, 0.5)]
     (s_key, _, s_up), (d_key, d_run, d_up) = grid_cost.calibration_plan(single), grid_cost.calibration_plan(dual)
     assert s_up == d_up and s_key != d_key  # siblings, with calibrations of their own
     d_particles, d_steps = grid_cost.tank_work(dual)
-    plain = d_particles * d_steps
-    runs = lambda n: plain + n * CALIBRATION_OVER_BATCHED * d_run
-    budget = TimeBudget(60, calibrate=True, cache_dir=tmp_path)
-    assert budget.estimate(groups[1], groups[1]).work == pytest.approx(runs(grid_cost.CALIBRATION_RUNS))
-    budget.ran(budget.estimate(groups[0], groups[0]))  # the single flap's layout calibrated in this sweep
-    assert budget.estimate(groups[1], groups[1]).work == pytest.approx(runs(grid_cost.SIBLING_CALIBRATION_RUNS))
-    # in the cache (a converged calibration, as calibrate() stores it), for a new sweep
+    runs = lambda n: d_particles * d_steps + n * CALIBRATION_OVER_BATCHED * d_run
+    estimate = lambda: TimeBudget(60, calibrate=True, cache_dir=tmp_path).estimate(group, group).work
+    assert estimate() == pytest.approx(runs(grid_cost.CALIBRATION_RUNS))
     empty = empty_tank_config(single)
     assert cache_key(empty) == s_key
+    stored = lambda converged: json.dumps({"key": s_key, "converged": converged, "tolerance": 0.02, "factor": 1.0,
+                                           "empty_tank": empty.to_dict()})  # as calibrate() stores it
     result_path(s_key, tmp_path).parent.mkdir(parents=True)
-    result_path(s_key, tmp_path).write_text(json.dumps({"key": s_key, "converged": True, "tolerance": 0.02, "factor": 1.0,
-                                                        "empty_tank": empty.to_dict()}))
-    fresh = TimeBudget(60, calibrate=True, cache_dir=tmp_path)
-    assert fresh.estimate(groups[1], groups[1]).work == pytest.approx(runs(grid_cost.SIBLING_CALIBRATION_RUNS))
+    result_path(s_key, tmp_path).write_text(stored(False))
+    assert estimate() == pytest.approx(runs(grid_cost.CALIBRATION_RUNS))
+    result_path(s_key, tmp_path).write_text(stored(True))
+    assert estimate() == pytest.approx(runs(grid_cost.SIBLING_CALIBRATION_RUNS))
 
 
 def test_time_budget_takes_the_rate_of_the_tables_rows_from_the_same_card_before_its_first_batch():
@@ -387,7 +388,10 @@ def test_time_budget_takes_the_rate_of_the_tables_rows_from_the_same_card_before
     cfg = load_config("configs/tiny/single_flap.yaml")
     cases = {n: sweep.Case(n, "single", "configs/tiny/single_flap.yaml", [], cfg, 0.5) for n in "abcdef"}
     particles, steps = grid_cost.tank_work(cfg)
-    row = lambda case, wall, device="cpu (CPU)", diverged=False: {
+    import warp as wp
+
+    cpu = f"cpu ({wp.get_device('cpu').name})"  # Warp names the CPU by platform.processor(): x86_64, arm, CPU, ...
+    row = lambda case, wall, device=cpu, diverged=False: {
         "case": case, "wall_time_per_tank_s": wall, "device": device, "diverged": diverged}
     rows = [row("a", 2.0), row("b", 4.0), row("c", 100.0, device="cuda:0 (NVIDIA H100 80GB HBM3)"),
             row("d", 100.0, diverged=True), row("e", None), row("f", float("nan")), row("z", 100.0)]

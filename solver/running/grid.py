@@ -30,7 +30,7 @@ class GridError(ConfigError):
     (e.g. ``pto.damping``); ``path`` the grid file, ``run`` the run's name (None for the file's form)."""
 
     def __init__(self, path, field: str, message: str, run: str | None = None):
-        self.field, self.path, self.run = field, str(path), run
+        self.field, self.path, self.run, self.message = field, str(path), run, message
         where = f"grid {path}" + (f", run {run}" if run is not None else "")
         ValueError.__init__(self, f"{where}: {message}")
 
@@ -179,9 +179,9 @@ def expand_grid(path: str | Path) -> list[GridRun]:
 
 
 def where_paths_are_read(config_path: str) -> str:
-    """A hint for a run's config file that is not there: a grid's ``base`` is read from the working
-    directory, not from the grid file's folder ("" where the file exists)."""
-    if Path(config_path).is_file():
+    """A hint for a run's config file that is not there: a grid's relative ``base`` is read from the working
+    directory, not from the grid file's folder ("" where the file exists or the path is absolute)."""
+    if Path(config_path).is_absolute() or Path(config_path).is_file():
         return ""
     return f" (a grid's base path is read from the working directory, {Path.cwd()}, not from the grid file's folder)"
 

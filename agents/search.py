@@ -254,8 +254,8 @@ def main(argv: list[str] | None = None) -> int:
         centre = args.centre if args.centre is not None else (lin or {}).get("optimal_damping_n_m_s")
         if centre is None:
             parser.error("argument --centre: needed where linear theory gives no optimum (a submerged flap)")
-        problem = centre_problem(centre, args.factors, dm.nu_min, dm.nu_max)
-        if problem:  # the linear optimum, outside the env's range
+        problem = centre_problem(centre, args.factors, dm.nu_min, dm.nu_max) if args.centre is None else None
+        if problem:  # the linear optimum, outside the env's range (a --centre given was checked above)
             parser.error(f"argument --centre: the linear-theory optimum (the default) {problem}; give --centre")
         candidates = switched_grid(centre, args.factors, dm.nu_min, dm.nu_max)
     from solver.errors import RunStopped

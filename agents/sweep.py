@@ -123,18 +123,16 @@ def load_cases(grid: Path, sets: list[str]) -> list[Case]:
     """Every case of the grid with ``sets`` on top, validated; ValueError naming the case and the cause."""
     import yaml
 
-    from solver.config import load_config
-    from solver.errors import ConfigError
-    from solver.running.grid import expand_grid, where_paths_are_read
+    from solver.running.grid import GridError, expand_grid, run_configs
 
     runs = expand_grid(grid)
+    try:
+        configs = run_configs(runs, sets, grid)
+    except GridError as e:  # a run whose config is bad: named as the sweep names its cases
+        raise ValueError(f"case {e.run}: {e.message}") from None
     layouts = list((yaml.safe_load(grid.read_text()).get("layouts") or {"run": None}))
     cases, seen = [], {}
-    for r in runs:
-        try:
-            cfg = load_config(r.config_path, list(r.overrides) + sets)
-        except ConfigError as e:
-            raise ValueError(f"case {r.name}: {e}{where_paths_are_read(r.config_path)}") from None
+    for r, cfg in zip(runs, configs):
         if cfg.case != "waves" or cfg.flaps.count < 1:
             raise ValueError(f"case {r.name}: needs a wave scene with flaps, got case {cfg.case!r} with {cfg.flaps.count} flaps")
         if len(set(cfg.pto.damping)) != 1:

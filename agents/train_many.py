@@ -113,18 +113,15 @@ def _row(run: Path, name: str, seed: int, values: dict, code: int | None) -> dic
 def _check_scene(args, parser) -> None:
     """``parser.error`` where CONFIG with ``--set`` is no flap scene or cannot be read (before OUT is
     written: each run would refuse it)."""
-    from solver.config import load_config
+    from owsc_env.tanks import load_flap_config
     from solver.errors import ConfigError
 
     try:
-        cfg = load_config(args.config, list(args.overrides))
+        load_flap_config(args.config, args.overrides, tanks=1)  # the env's own check, as each run makes it
     except ConfigError as e:
         parser.error(str(e))
     except (OSError, ValueError) as e:
         parser.error(f"argument config: {e}")
-    if cfg.case != "waves" or cfg.flaps.count < 1:
-        parser.error(f"argument config: {args.config} must be a wave scene with flaps (case: waves, flaps.count >= 1), "
-                     f"got case {cfg.case!r} with {cfg.flaps.count} flaps")
 
 
 def main(argv: list[str] | None = None) -> int:

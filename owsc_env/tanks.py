@@ -51,7 +51,7 @@ def check_arguments(*, control_interval_s=0.1, episode_s=20.0, nu_min=1.0, nu_ma
                     warm_phases=8, warmup_s=None, angle_scale_rad=0.5, overrides=()) -> dict:
     """The env's arguments checked as the env checks them, without building anything (a ValueError naming the
     first bad one; agent configs are checked with it too), and converted: the times and scales as floats, the
-    damping map a DampingMap, warm_phases an int, overrides a tuple."""
+    damping map a DampingMap, warm_phases an int, overrides a tuple (warmup_s None: the scene's own)."""
     out = {"control_interval_s": _positive("control_interval_s", control_interval_s),
            "episode_s": _positive("episode_s", episode_s)}
     if out["control_interval_s"] > out["episode_s"] * (1 + 1e-12):
@@ -65,12 +65,12 @@ def check_arguments(*, control_interval_s=0.1, episode_s=20.0, nu_min=1.0, nu_ma
     out["damping_map"] = DampingMap(as_number("nu_min", nu_min), as_number("nu_max", nu_max), damping_map)
     if out["damping_map"].nu_max > PTO_DAMPING_MAX:
         raise ValueError(f"nu_max must not exceed the solver's {PTO_DAMPING_MAX:g} N m s/rad per m, got {nu_max!r}")
-    if warmup_s is not None:
-        _positive("warmup_s", warmup_s)
+    warmup = None if warmup_s is None else _positive("warmup_s", warmup_s)
     angle = as_number("angle_scale_rad", angle_scale_rad)
     if not (math.isfinite(angle) and angle > 0):
         raise ValueError(f"angle_scale_rad must be finite and > 0 rad, got {angle_scale_rad!r}")
-    return {**out, "warm_phases": int(phases), "overrides": tuple(overrides), "angle_scale_rad": angle}
+    return {**out, "warm_phases": int(phases), "overrides": tuple(overrides), "angle_scale_rad": angle,
+            "warmup_s": warmup}
 
 
 class TankBatch:
@@ -84,7 +84,7 @@ class TankBatch:
                             damping_map=damping_map, warm_phases=warm_phases, warmup_s=warmup_s,
                             angle_scale_rad=angle_scale_rad, overrides=overrides)
         self.control_interval_s, self.episode_s, self.damping_map = a["control_interval_s"], a["episode_s"], a["damping_map"]
-        overrides, warm_phases, angle_scale_rad = a["overrides"], a["warm_phases"], a["angle_scale_rad"]
+        overrides, warm_phases, angle_scale_rad, warmup_s = a["overrides"], a["warm_phases"], a["angle_scale_rad"], a["warmup_s"]
         # Whole control intervals; a remainder of episode_s adds one more interval.
         self.max_steps = math.ceil(self.episode_s / self.control_interval_s - 1e-9)
 
@@ -102,7 +102,7 @@ class TankBatch:
         self.obs_layout = ObservationLayout(self.n_flaps, len(self.gauges_x_m), scene.period_s, scene.height_m,
                                             angle_scale_rad, bool(wave_phase_obs))
         self.flux_w_m = scene.energy_flux_w_m
-        self.warmup_s = warm_start.warmup_time_s(scene) if warmup_s is None else _positive("warmup_s", warmup_s)
+        self.warmup_s = warm_start.warmup_time_s(scene) if warmup_s is None else warmup_s
         self.clean_window_s = warm_start.clean_window_s(scene, self.warmup_s)
 
         def one_tank_simulator():

@@ -25,6 +25,7 @@ class BatchEpisode:
     diverged: np.ndarray  # (tanks,) bool
     divergence: list[str]
     excluded_particles: np.ndarray | None = None  # (tanks,) at the episode's end or the tank's divergence; -1 unknown
+    solver_steps: np.ndarray | None = None  # (tanks,) time steps from still water (Records.solver_steps); None unknown
 
 
 def reset_to_phases(venv, phases) -> np.ndarray:
@@ -55,6 +56,9 @@ class Records:
     rate_rad_s: list
     diverged: np.ndarray  # (tanks,) bool
     divergence: list[str]
+    # (tanks,) time steps each tank took from still water: its warm start's, then each interval's until it
+    # diverged (the env's solver_steps); None from a checkpoint written before it was recorded
+    solver_steps: np.ndarray | None = None
 
     @property
     def steps(self) -> int:
@@ -63,13 +67,15 @@ class Records:
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         keys = ("energy_j", "damping", "angle_rad", "rate_rad_s")
+        steps = {} if self.solver_steps is None else {"solver_steps": self.solver_steps.copy()}
         return {**{k: np.array(getattr(self, k)) for k in keys}, "diverged": self.diverged.copy(),
-                "divergence": np.array(self.divergence, dtype=str)}
+                "divergence": np.array(self.divergence, dtype=str), **steps}
 
     @classmethod
     def from_arrays(cls, a: dict) -> "Records":
+        steps = np.array(a["solver_steps"], np.int64) if "solver_steps" in a else None
         return cls(list(a["energy_j"]), list(a["damping"]), list(a["angle_rad"]), list(a["rate_rad_s"]),
-                   np.array(a["diverged"], bool), [str(t) for t in a["divergence"]])
+                   np.array(a["diverged"], bool), [str(t) for t in a["divergence"]], steps)
 
 
 def stateless(policy) -> bool:
@@ -106,7 +112,8 @@ def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
             policy.reset()
         damping = tanks.damping_map.to_damping(obs[:, [names.index(f"damping_action_{f}") for f in range(lay.n_flaps)]])
         rec = Records([np.zeros((n, lay.n_flaps))], [damping], [obs[:, ia] * lay.angle_scale_rad],
-                      [obs[:, ir] * lay.rate_scale_rad_s], np.zeros(n, bool), [""] * n)
+                      [obs[:, ir] * lay.rate_scale_rad_s], np.zeros(n, bool), [""] * n,
+                      tanks.sim.tank_steps())  # the warm start's steps, restored with its snapshot
     excluded = np.full(n, -1)  # -1: not seen (a tank that diverged before a resumed checkpoint)
     for k in range(rec.steps, tanks.max_steps):
         obs, _, _, truncated, infos = venv.step(policy(obs))
@@ -116,6 +123,8 @@ def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
         if truncated.any():
             seen[truncated] = np.stack([infos["final_obs"][i] for i in np.nonzero(truncated)[0]])
         de = np.where(rec.diverged[:, None], 0.0, per_tank(infos, "energy_j", n))
+        if rec.solver_steps is not None:
+            rec.solver_steps = rec.solver_steps + np.where(rec.diverged, 0, per_tank(infos, "solver_steps", n))
         newly = per_tank(infos, "diverged", n) & ~rec.diverged
         for i in np.nonzero(newly)[0]:
             rec.divergence[i] = str(infos["final_info"]["divergence"][i])
@@ -128,7 +137,7 @@ def run_batch(venv, policy, phases, checkpoint=None) -> BatchEpisode:
             checkpoint.after_step(venv, rec, last=k + 1 == tanks.max_steps)
     t = np.arange(tanks.max_steps + 1) * tanks.control_interval_s  # the solver lands on each interval's end
     return BatchEpisode(t, np.array(rec.energy_j), np.array(rec.damping), np.array(rec.angle_rad),
-                        np.array(rec.rate_rad_s), rec.diverged, rec.divergence, excluded)
+                        np.array(rec.rate_rad_s), rec.diverged, rec.divergence, excluded, rec.solver_steps)
 
 
 def window_power(ep: BatchEpisode, period_s: float) -> tuple[np.ndarray, list[float]]:

@@ -44,7 +44,10 @@ the env's reward and of owsc run's capture_factor), ``angle_amplitude_<f>_rad`` 
 the window), ``window_start_s``, ``window_end_s``; ``clean_window_start_s``, ``clean_window_end_s``,
 ``power_clean_total_w`` and ``capture_factor_clean_total`` over the clean window (clean_window: the whole
 periods before the paddle sends the flaps' reflections back, the flaps in the incident wave alone; null where
-none fits, as for two flaps, and in tables written before these columns), ``dp_m``, ``particles_per_tank``, ``tanks_in_batch``,
+none fits, as for two flaps, and in tables written before these columns), ``dp_m``, ``particles_per_tank``,
+``steps_per_tank`` (the time steps the tank took from still water, its warm start's included, whether simulated
+in the batch or loaded from the cache, to its episode's end or its divergence; null in tables written before the
+column), ``tanks_in_batch``,
 ``wall_time_per_tank_s`` (the batch's wall time, env and warm-up included, over its tanks), ``device``,
 ``excluded_particles`` (fluid particles the tank had excluded at the episode's end, or when it diverged,
 with checks.max_excluded_fraction > 0; 0 without; null in tables written before the column), ``diverged`` and ``divergence`` (what failed; null when healthy; dp, particles and device are null where
@@ -222,7 +225,8 @@ def schema(max_flaps: int):
         + [(f"capture_factor_{f}", f64) for f in per_flap] + [(f"angle_amplitude_{f}_rad", f64) for f in per_flap]
         + [("window_start_s", f64), ("window_end_s", f64), ("clean_window_start_s", f64), ("clean_window_end_s", f64),
            ("power_clean_total_w", f64), ("capture_factor_clean_total", f64), ("incident_energy_flux_w_m", f64), ("dp_m", f64),
-           ("particles_per_tank", pa.int64()), ("tanks_in_batch", pa.int64()), ("wall_time_per_tank_s", f64),
+           ("particles_per_tank", pa.int64()), ("steps_per_tank", pa.int64()), ("tanks_in_batch", pa.int64()),
+           ("wall_time_per_tank_s", f64),
            ("calibration_factor", f64), ("incident_height_measured_m", f64),
            ("device", pa.string()), ("excluded_particles", pa.int64()), ("diverged", pa.bool_()),
            ("divergence", pa.string())])
@@ -312,6 +316,8 @@ def run_batch(batch: list[Case], group: list[Case], control_interval_s: float, d
             elif not np.isfinite(power).all():  # the env lets nothing non-finite through; never a NaN in the table
                 cause = "non-finite power"
             healthy = cause is None
+            if ep.solver_steps is not None:
+                row["steps_per_tank"] = int(ep.solver_steps[i])
             if ep.excluded_particles is not None and ep.excluded_particles[i] >= 0:
                 row["excluded_particles"] = int(ep.excluded_particles[i])
             row.update({"diverged": not healthy, "divergence": cause,

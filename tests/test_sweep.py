@@ -20,6 +20,7 @@ from agents import sweep
 from helpers import sigterm_when
 from solver.bodies.flap_power import flap_power_summary
 from solver.config import load_config
+from solver.studies.grid_cost import sound_bound_steps
 from solver.scene.build import resolve_wave_scene
 
 GRID = "configs/tiny/grid.yaml"
@@ -74,12 +75,13 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
                                   + per_flap("capture_factor_{}") + per_flap("angle_amplitude_{}_rad")
                                   + ["window_start_s", "window_end_s", "clean_window_start_s", "clean_window_end_s",
                                      "power_clean_total_w", "capture_factor_clean_total", "incident_energy_flux_w_m", "dp_m",
-                                     "particles_per_tank", "tanks_in_batch", "wall_time_per_tank_s", "calibration_factor",
+                                     "particles_per_tank", "steps_per_tank", "tanks_in_batch", "wall_time_per_tank_s",
+                                     "calibration_factor",
                                      "incident_height_measured_m", "device", "excluded_particles",
                                      "diverged", "divergence"])
     types = {f.name: f.type for f in table.schema}
     assert all(types[c] == pa.string() for c in ("case", "layout", "shape", "wave_condition", "device", "divergence"))
-    assert all(types[c] == pa.int64() for c in ("flaps", "particles_per_tank", "tanks_in_batch"))
+    assert all(types[c] == pa.int64() for c in ("flaps", "particles_per_tank", "steps_per_tank", "tanks_in_batch"))
     assert types["diverged"] == pa.bool_() and types["power_1_w"] == types["dp_m"] == pa.float64()
     assert pacsv.read_csv(out / "results.csv").to_pylist() == got  # the same rows
     for r in got:
@@ -98,6 +100,12 @@ def test_tiny_grid_killed_and_resumed_gives_the_table(tmp_path, cache, capsys):
         assert all(r[f"{c}_1{u}"] is None for c, u in (("power", "_w"), ("capture_factor", ""), ("angle_amplitude", "_rad"))
                    if n == 1)
     assert got[2]["particles_per_tank"] > got[0]["particles_per_tank"]  # the second flap
+    # Every step is at most the sound bound CFL h / c0 (the solver's time step), so a tank that ran from still
+    # water to run.duration_s, its warm start included, took at least duration / bound steps; the acceleration
+    # and viscous bounds shorten a step in these calm tanks by a few per cent at most.
+    for r, case in zip(got, sweep.load_cases(Path(GRID), []), strict=True):
+        least = sound_bound_steps(case.cfg)
+        assert least - 1 <= r["steps_per_tank"] <= 1.1 * least, (r["case"], r["steps_per_tank"], least)
 
     # A row with excluded particles (as configs/paper's cases may have): the summary names the most.
     sweep.write_table(out, [{**r, "excluded_particles": 7 if r["case"] == CASES[1] else 0} for r in got], table.schema)
@@ -503,3 +511,16 @@ def test_a_scheme_warning_is_printed_once_before_the_sweep(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("sph.cfl = 0.6 is above 0.4") == 1 and "owsc sweep: warning: case " in err
     assert "and 1 more layout:" in err  # the tiny grid's two layouts, one line
+
+
+def test_records_keep_the_step_counts_through_a_checkpoint_and_read_an_older_one_without_them():
+    """The episode's step counts go into the checkpoint's arrays and come back; a checkpoint written before
+    they were recorded gives None (the row's steps_per_tank null), not zeros."""
+    from agents.rollout import Records
+
+    zeros = [np.zeros((2, 1))]
+    rec = Records(zeros, zeros, zeros, zeros, np.zeros(2, bool), ["", ""], np.array([5, 7]))
+    arrays = rec.to_arrays()
+    assert Records.from_arrays(arrays).solver_steps.tolist() == [5, 7]
+    del arrays["solver_steps"]
+    assert Records.from_arrays(arrays).solver_steps is None

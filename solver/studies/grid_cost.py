@@ -29,7 +29,8 @@ smaller ones miss.
 (``wall_time_per_tank_s``, calibrations not included) set beside this projection of the same cases, and the
 rest is projected as left, in projected hours and at the measured over projected ratio: where a grid run in
 pieces stands. Where the table's cases ran on more than one card (its ``device`` column), the ratio is also
-given card by card. With ``--cache-dir`` (the sweep's calibration cache, as ``owsc sweep --cache-dir``), the
+given card by card; where its rows have ``steps_per_tank``, each batch's line sets their mean beside the estimated
+steps, so a batch's ratio can be split into its steps' share and the time a step. With ``--cache-dir`` (the sweep's calibration cache, as ``owsc sweep --cache-dir``), the
 calibrations it holds are not counted as left, as the sweep's time budget counts them, and the layouts whose
 calibration is still to make are named.
 """
@@ -177,6 +178,16 @@ def table_times(path) -> dict[str, float]:
             if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
 
+def table_steps(path) -> dict[str, int]:
+    """Case name -> ``steps_per_tank`` of an ``owsc sweep`` table (the rows that have it: none where the table
+    was written before the column)."""
+    table = _read_sweep_table(path)
+    if "steps_per_tank" not in table.column_names:
+        return {}
+    return {r["case"]: r["steps_per_tank"] for r in table.select(["case", "steps_per_tank"]).to_pylist()
+            if r["steps_per_tank"] is not None}
+
+
 def table_devices(path) -> dict[str, str]:
     """Case name -> ``device`` of an ``owsc sweep`` table (empty where the table has no ``device`` column)."""
     table = _read_sweep_table(path)
@@ -244,6 +255,7 @@ def main(argv=None) -> int:
     except ValueError as e:  # solver.ConfigError of a bad --set
         ap.error(str(e))
     diverged = table_diverged(a.table) if done is not None else []  # read once: each batch's line and the summary
+    steps = table_steps(a.table) if done is not None else {}
     for r, runs in zip(rows, batches.values(), strict=True):
         measured = ""
         if r.get("cases_done"):  # the table's own time a tank for this batch (diverged tanks too), against the projection
@@ -251,6 +263,10 @@ def main(argv=None) -> int:
             stopped = sum(run.name in diverged for run in runs)
             measured = (f"  measured {tank:6.2f} s ({tank / r['tank_gpu_s']:.3f}), {r['cases_done']} done"
                         + (f", {stopped} diverged" if stopped else ""))
+            counted = [steps[run.name] for run in runs if run.name in steps]
+            if counted:  # the steps the tanks took against the estimate (the adaptive step's share of a ratio)
+                mean = sum(counted) / len(counted)
+                measured += f", {mean:,.0f} steps ({mean / r['steps_estimated']:.3f})"
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
               f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank{measured}")
     cases = sum(r["cases_gpu_s"] for r in rows) / 3600

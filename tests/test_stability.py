@@ -58,18 +58,38 @@ def test_density_diffusion_off_lets_pressure_noise_grow():
     assert off > 0.02 > on and off > 2.5 * on, (off, on)  # 2 %: the hydrostatic tolerance
 
 
-@pytest.mark.parametrize("excluded_fraction", [0.0, 0.001])  # 0.001 of 800 fluid particles allows none: off
-def test_dam_break_without_density_diffusion_fails_at_the_wall_impact(excluded_fraction):
-    """A failure the knob map found (benchmarks/RESULTS.md, the dam break over the knobs): with delta = 0
-    the surge's impact on the far wall (x = 1 m) drives the density out of its band at about 0.27 s
-    (dp 0.005 m) / 0.38 s (dp 0.01 m). The run stops there and names the cause and the place; so it does
-    where checks.max_excluded_fraction is too small to allow one particle."""
+def test_dam_break_without_density_diffusion_fails_at_the_fronts_foot():
+    """A failure the knob map found (benchmarks/RESULTS.md, the dam break over the knobs): with delta = 0 the
+    density leaves its band at the bed, at the surge front's foot, while the column collapses (0.21 s at
+    x = 0.36 m on this code at dp 0.005 m; 0.266 s at x = 0.42 m when the map ran), inside the 0.3 s the
+    default settings run through (tests/test_dam_break.py). The run names the cause and the place."""
     with pytest.raises(SimulationDiverged) as info:
-        _run(dam_break("sph.dp=0.01", "sph.delta=0", "run.duration_s=0.6",
-                       f"checks.max_excluded_fraction={excluded_fraction}"), 0.6)
+        _run(dam_break("sph.delta=0", "run.duration_s=0.3"), 0.3)
     err = info.value
-    assert "density" in err.reason and 0.2 < err.time_s < 0.5
-    assert err.position_m[0] > 0.8  # at the far wall, where the surge hits
+    assert "density" in err.reason and 0.15 < err.time_s < 0.3
+    assert err.position_m[0] < 0.8 and err.position_m[1] < 0.05  # on the bed behind the front, not at the far wall
+
+
+@pytest.mark.parametrize("excluded_fraction", [0.0, 0.001])  # 0.001 of 800 fluid particles allows none: off
+def test_the_far_wall_impact_leaves_the_default_density_band(excluded_fraction):
+    """Past the dam break's 0.3 s window the surge hits the far wall (x = 1 m) and the impact takes the
+    density out of the default band of 10 % (0.37 s at dp 0.01 m, 896.5 kg/m3 at the wall's foot; 0.36 s
+    and +10.3 % at dp 0.005 m), with or without density diffusion: the run stops there, naming the cause
+    and the place; so it does where checks.max_excluded_fraction is too small to allow one particle."""
+    with pytest.raises(SimulationDiverged) as info:
+        _run(dam_break("sph.dp=0.01", "run.duration_s=0.6", f"checks.max_excluded_fraction={excluded_fraction}"), 0.6)
+    err = info.value
+    assert "density" in err.reason and 0.3 < err.time_s < 0.45
+    assert err.position_m[0] > 0.9  # at the far wall, where the surge hits
+
+
+def test_a_wider_density_band_runs_through_the_far_wall_impact():
+    """The same impact within a band of 20 % (DualSPHysics' RhopOut default is 30 %), the walls raised to
+    1.2 m for the run-up: the dam break runs on to 0.6 s, so the default band's stop is the band's, not a
+    blow-up."""
+    sim = _run(dam_break("sph.dp=0.01", "run.duration_s=0.6", "checks.max_density_deviation=0.2", "tank.height_m=1.2"),
+               0.6)
+    assert sim.time_s == pytest.approx(0.6)
 
 
 def test_particle_leaving_the_domain_is_detected():

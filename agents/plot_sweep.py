@@ -49,7 +49,8 @@ SHAPES = ("rectangular", "cylindrical", "elliptical", "diamond")  # the paper's 
 ONE_WAVELENGTH = 1.0  # the paper's worst spacing of a pair, flaps.spacing_wavelengths
 MARKERS = "osD^v<>p"
 OPTIONAL_COLUMNS = ("calibration_factor", "incident_height_measured_m", "excluded_particles", "clean_window_start_s",
-                    "clean_window_end_s", "power_clean_total_w", "capture_factor_clean_total")  # added after the first tables
+                    "clean_window_end_s", "power_clean_total_w", "capture_factor_clean_total",
+                    "steps_per_tank")  # added after the first tables
 THEORY_POINTS = 40
 DAMPING_LABEL = "PTO damping (N m s/rad per m)"
 

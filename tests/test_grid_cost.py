@@ -93,13 +93,14 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     assert "1 of the 2 done diverged (owsc sweep --retry-diverged runs them again): single_damping-2_shape-diamond" in out
     assert " steps (" not in line  # a table written before steps_per_tank: no step count to set beside the estimate
 
-    # A table with steps_per_tank: the batch's mean steps a tank against the estimate (900 and 1,100: 1,000).
+    # A table with steps_per_tank: the batch's mean steps a tank against the estimate, over its healthy tanks
+    # (900; the diverged tank's 1,100 stop at its divergence, so they are left out).
     table.write_text('"case","wall_time_per_tank_s","diverged","steps_per_tank"\n'
                      '"single_damping-0.5_shape-diamond",10.0,false,900\n"single_damping-2_shape-diamond",12.0,true,1100\n')
     assert grid_cost.main([str(grid), "--table", str(table)]) == 0
     line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("single_shape-diamond "))
     estimated = next(r for r in grid_cost.project(str(grid)) if r["batch"] == "single_shape-diamond")["steps_estimated"]
-    assert line.endswith(f"2 done, 1 diverged, 1,000 steps ({1000 / estimated:.3f})"), line
+    assert line.endswith(f"2 done, 1 diverged, 900 steps ({900 / estimated:.3f})"), line
 
 
 def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, capsys):

@@ -3,6 +3,7 @@ figures skipped without dual rows; the linear-theory curve at its optimum; --com
 input (CPU, no simulation)."""
 
 import json
+from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -103,6 +104,15 @@ def test_the_clean_windows_cf_is_drawn_beside_the_windows():
     assert fig.axes[0].texts[0].get_text() == "no theory"
     assert "clean window" not in " ".join(ln.get_label() for ln in plot_sweep.plot_cf_vs_damping(
         [row("a", [1.0])], lambda *a: "no theory").axes[0].get_lines())
+
+
+def test_every_committed_sweep_table_reads():
+    """The tables under benchmarks/results were written by earlier versions of owsc sweep: a column the sweep
+    adds must be optional here (OPTIONAL_COLUMNS), or owsc plot-sweep and owsc conclusions refuse them."""
+    tables = sorted(Path("benchmarks/results").glob("*/results.parquet"))
+    assert tables
+    for path in tables:
+        assert plot_sweep.read_table(path), path
 
 
 def test_a_table_from_before_the_later_columns_reads_with_them_empty(tmp_path):

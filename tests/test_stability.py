@@ -72,10 +72,11 @@ def test_dam_break_without_density_diffusion_fails_at_the_fronts_foot():
 
 @pytest.mark.parametrize("excluded_fraction", [0.0, 0.001])  # 0.001 of 800 fluid particles allows none: off
 def test_the_far_wall_impact_leaves_the_default_density_band(excluded_fraction):
-    """Past the dam break's 0.3 s window the surge hits the far wall (x = 1 m) and the impact takes the
-    density out of the default band of 10 % (0.37 s at dp 0.01 m, 896.5 kg/m3 at the wall's foot; 0.36 s
-    and +10.3 % at dp 0.005 m), with or without density diffusion: the run stops there, naming the cause
-    and the place; so it does where checks.max_excluded_fraction is too small to allow one particle."""
+    """Past the dam break's 0.3 s window the surge hits the far wall (x = 1 m) and, with the default settings,
+    the impact takes the density out of the default band of 10 % (0.37 s at dp 0.01 m, 893.5 kg/m3 at the
+    wall's foot; 0.36 s and +10.3 % at dp 0.005 m; delta 0 at dp 0.01 m ends there too, at 0.38 s): the run
+    stops there, naming the cause and the place; so it does where checks.max_excluded_fraction is too small to
+    allow one particle."""
     with pytest.raises(SimulationDiverged) as info:
         _run(dam_break("sph.dp=0.01", "run.duration_s=0.6", f"checks.max_excluded_fraction={excluded_fraction}"), 0.6)
     err = info.value

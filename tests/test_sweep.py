@@ -266,6 +266,11 @@ def test_diverged_tank_is_a_row_with_its_cause(tmp_path, cache):
     assert all(r[k] is None for r in diverged for k in powers)  # null, not NaN
     healthy = [r for r in table if not r["diverged"]]
     assert len(healthy) == 1 and math.isfinite(healthy[0]["power_0_w"]) and healthy[0]["divergence"] is None
+    # The steps count to the divergence (0.05 s of the 0.9 s), not on through the env's autoreset; none where
+    # the shared warm-up diverged, before any tank of the env existed.
+    (in_episode,) = [r for r in diverged if r["particles_per_tank"] is not None]
+    assert 0 < in_episode["steps_per_tank"] < healthy[0]["steps_per_tank"] / 5
+    assert all(r["steps_per_tank"] is None for r in diverged if r is not in_episode)
 
 
 def test_retry_diverged_runs_only_the_diverged_cases_again(tmp_path, cache, capsys):

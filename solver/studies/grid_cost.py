@@ -178,30 +178,28 @@ def table_times(path) -> dict[str, float]:
             if r["wall_time_per_tank_s"] is not None and math.isfinite(r["wall_time_per_tank_s"])}
 
 
-def table_steps(path) -> dict[str, int]:
-    """Case name -> ``steps_per_tank`` of an ``owsc sweep`` table (the rows that have it: none where the table
-    was written before the column)."""
+def _table_column(path, column: str) -> dict:
+    """Case name -> ``column`` of an ``owsc sweep`` table, the rows where it is set (none where the table was
+    written before the column)."""
     table = _read_sweep_table(path)
-    if "steps_per_tank" not in table.column_names:
+    if column not in table.column_names:
         return {}
-    return {r["case"]: r["steps_per_tank"] for r in table.select(["case", "steps_per_tank"]).to_pylist()
-            if r["steps_per_tank"] is not None}
+    return {r["case"]: r[column] for r in table.select(["case", column]).to_pylist() if r[column] is not None}
+
+
+def table_steps(path) -> dict[str, int]:
+    """Case name -> ``steps_per_tank`` of an ``owsc sweep`` table."""
+    return _table_column(path, "steps_per_tank")
 
 
 def table_devices(path) -> dict[str, str]:
     """Case name -> ``device`` of an ``owsc sweep`` table (empty where the table has no ``device`` column)."""
-    table = _read_sweep_table(path)
-    if "device" not in table.column_names:
-        return {}
-    return {r["case"]: r["device"] for r in table.select(["case", "device"]).to_pylist() if r["device"]}
+    return {case: device for case, device in _table_column(path, "device").items() if device}
 
 
 def table_diverged(path) -> list[str]:
     """The cases whose rows in an ``owsc sweep`` table diverged (none where the table has no ``diverged`` column)."""
-    table = _read_sweep_table(path)
-    if "diverged" not in table.column_names:
-        return []
-    return [r["case"] for r in table.select(["case", "diverged"]).to_pylist() if r["diverged"]]
+    return [case for case, diverged in _table_column(path, "diverged").items() if diverged]
 
 
 def main(argv=None) -> int:
@@ -263,8 +261,10 @@ def main(argv=None) -> int:
             stopped = sum(run.name in diverged for run in runs)
             measured = (f"  measured {tank:6.2f} s ({tank / r['tank_gpu_s']:.3f}), {r['cases_done']} done"
                         + (f", {stopped} diverged" if stopped else ""))
-            counted = [steps[run.name] for run in runs if run.name in steps]
-            if counted:  # the steps the tanks took against the estimate (the adaptive step's share of a ratio)
+            # the steps the healthy tanks took against the estimate (the adaptive step's share of a ratio); a
+            # diverged tank's count stops at its divergence, its time a tank does not
+            counted = [steps[run.name] for run in runs if run.name in steps and run.name not in diverged]
+            if counted:
                 mean = sum(counted) / len(counted)
                 measured += f", {mean:,.0f} steps ({mean / r['steps_estimated']:.3f})"
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "

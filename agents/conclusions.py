@@ -6,7 +6,8 @@ on a table of ``owsc sweep``.
 TABLE: ``results.parquet`` (or ``results.csv``) of owsc sweep (agents.plot_sweep.read_table checks it).
 Rows that diverged are left out and counted. Each claim below is a function of the healthy rows that
 returns a Verdict: whether it holds on this table (True / False, or None where the table lacks the rows
-it needs, with the reason), a sentence of evidence and the counts behind it. "Best" of a curve is its
+it needs, with the reason), a sentence of evidence and the counts behind it. Claims 5, 7, 9 and 10 name
+the cases, curves or rows against them in their evidence (the first MAX_NAMED) and list them all in their counts. "Best" of a curve is its
 largest value over the table's dampings; a case pairs rows of equal shape, wave condition and damping.
 
 1. ``rectangular_best``: the rectangular flap absorbs the most (section 5, 1): per layout, spacing and
@@ -85,6 +86,30 @@ def _best(rows: list[dict], key: str) -> float:
 
 def _most(k: int, n: int) -> bool:
     return 2 * k > n
+
+
+MAX_NAMED = 5  # exceptions named in a claim's evidence; beyond this many only the first are
+
+
+def _exceptions(labels: list[str]) -> str:
+    """"; not so: a, b" naming a claim's exceptions (the first MAX_NAMED of them), or "" where there are none."""
+    if not labels:
+        return ""
+    more = f" and {len(labels) - MAX_NAMED} more" if len(labels) > MAX_NAMED else ""
+    return "; not so: " + ", ".join(labels[:MAX_NAMED]) + more
+
+
+def _case_label(key: tuple) -> str:
+    """A (shape, condition, damping) case of the spacing claims, as 'wc5 elliptical nu = 10'."""
+    shape, wc, damping = key
+    return f"{wc} {shape} nu = {damping:g}"
+
+
+def _curve_label(row: dict) -> str:
+    """The layout of a damping curve, as 'wc5 diamond single' or 'wc5 diamond pair at 0.68 L'."""
+    layout = "single" if row["flaps"] == 1 else (
+        "pair" if row["spacing_wavelengths"] is None else f"pair at {row['spacing_wavelengths']:g} L")
+    return f"{row['wave_condition']} {row['shape']} {layout}"
 
 
 def _single_and_dual(rows):
@@ -173,9 +198,11 @@ def one_wavelength_worst(rows, scene=None) -> Verdict:
         return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
     tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
     k = list(worst.values()).count(ONE_WAVELENGTH)
+    others = [f"{_case_label(key)} ({s:g} L least)" for key, s in worst.items() if s != ONE_WAVELENGTH]
     return Verdict("one_wavelength_worst", paper, _most(k, len(worst)),
                    f"1 L gives the least dual total in {k} of {len(worst)} cases ("
-                   + ", ".join(f"{s}: {c}" for s, c in tally.items()) + ")", {"cases": len(worst), "worst_counts": tally})
+                   + ", ".join(f"{s}: {c}" for s, c in tally.items()) + ")" + _exceptions(others),
+                   {"cases": len(worst), "worst_counts": tally, "exceptions": others})
 
 
 def cf_falls_with_depth(rows, scene) -> Verdict:
@@ -222,19 +249,24 @@ def optimum_damping_when_deeper(rows, scene) -> Verdict:
     paper = "With water deeper than the flap there is an optimum PTO damping (section 4.2.2.1; Fig. 10)."
     # submergence -> [curves peaking inside the damping range, curves]
     inside = {"submerged": [0, 0], "level": [0, 0], "piercing": [0, 0]}
+    at_an_end = []  # the submerged curves peaking at the least or the largest damping
     for water, curve in _damping_curves(rows, scene):
         peak = max(curve, key=lambda r: r["capture_factor_total"])["damping"]
-        inside[water][0] += curve[0]["damping"] < peak < curve[-1]["damping"]
+        peaks_inside = curve[0]["damping"] < peak < curve[-1]["damping"]
+        inside[water][0] += peaks_inside
         inside[water][1] += 1
+        if water == "submerged" and not peaks_inside:
+            at_an_end.append(f"{_curve_label(curve[0])} (peak at nu = {peak:g})")
     (k, n) = inside["submerged"]
     other = "".join(f"; water {WATER_AGAINST_TOP[name]} the flap's top: {k_o} of {n_o} peak inside"
                     for name, (k_o, n_o) in inside.items() if name != "submerged" and n_o)
-    counts = _tally_counts(inside, "inside")
+    counts = _tally_counts(inside, "inside") | {"submerged_at_an_end": at_an_end}
     if not n:
         return Verdict("optimum_damping_when_deeper", paper, None,
                        f"no curve of three dampings or more with water deeper than the flap{other}", counts)
     return Verdict("optimum_damping_when_deeper", paper, _most(k, n),
-                   f"with water deeper than the flap, {k} of {n} CF curves peak inside the damping range{other}", counts)
+                   f"with water deeper than the flap, {k} of {n} CF curves peak inside the damping range"
+                   f"{_exceptions(at_an_end)}{other}", counts)
 
 
 def cf_falls_from_least_damping(rows, scene) -> Verdict:
@@ -264,10 +296,11 @@ def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
     k = sum(r["power_0_w"] > r["power_1_w"] for r in dual)
     by_spacing = {_spacing(s[0]): sum(r["power_0_w"] > r["power_1_w"] for r in g) / len(g)
                   for s, g in _by(dual, "spacing_wavelengths").items()}
+    others = [r["case"] for r in dual if r["power_0_w"] <= r["power_1_w"]]
     return Verdict("flap_one_beats_flap_two", paper, _most(k, len(dual)),
                    f"flap I absorbs more in {k} of {len(dual)} dual rows (" +
-                   ", ".join(f"{s}: {100 * f:.0f} %" for s, f in by_spacing.items()) + ")",
-                   {"rows": len(dual), "flap_one_more": k, "fraction_by_spacing": by_spacing})
+                   ", ".join(f"{s}: {100 * f:.0f} %" for s, f in by_spacing.items()) + ")" + _exceptions(others),
+                   {"rows": len(dual), "flap_one_more": k, "fraction_by_spacing": by_spacing, "exceptions": others})
 
 
 def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
@@ -277,7 +310,9 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
                             if r["power_total_w"] > 0 else None)  # the flaps' difference abs(P_I - P_II) / (P_I + P_II)
     if not gap:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
-    k = sum(g[ONE_WAVELENGTH] < min(v for s, v in g.items() if s != ONE_WAVELENGTH) for g in gap.values())
+    apart = [key for key, g in gap.items() if g[ONE_WAVELENGTH] >= min(v for s, v in g.items() if s != ONE_WAVELENGTH)]
+    k = len(gap) - len(apart)
+    others = [f"{_case_label(key)} ({min(gap[key], key=gap[key].get):g} L least)" for key in apart]
     by_spacing = {}
     for g in gap.values():
         for spacing, v in g.items():
@@ -286,9 +321,9 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
     spread = ", ".join(f"{name}: {lo:.2f}-{hi:.2f}" for name, (lo, hi) in ranges.items())
     return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
                    f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "
-                   f"(its range by spacing: {spread})",
+                   f"(its range by spacing: {spread}){_exceptions(others)}",
                    {"cases": len(gap), "closest_at_one_wavelength": k,
-                    "difference_range_by_spacing": ranges})
+                    "difference_range_by_spacing": ranges, "exceptions": others})
 
 
 CLAIMS = (rectangular_best, single_cf_at_most_half, dual_beats_single, dual_below_two_singles,

@@ -179,3 +179,30 @@ def test_flaps_closest_at_one_wavelength_counts_each_case_and_gives_the_ranges()
     r["power_0_w"], r["power_1_w"] = 0.51 * r["power_total_w"], 0.49 * r["power_total_w"]
     v = conclusions.flaps_closest_at_one_wavelength(rows, scene)
     assert v.counts["closest_at_one_wavelength"] == 11 and "least at 1 L in 11 of 12 cases" in v.evidence
+    assert v.counts["exceptions"] == ["wc1 rectangular nu = 10 (0.68 L least)"]
+    assert "not so: wc1 rectangular nu = 10 (0.68 L least)" in v.evidence
+
+
+def test_each_claims_exceptions_are_named_and_only_the_first_few():
+    """Claims 5, 7, 9 and 10 name the cases, curves or rows against them (the first MAX_NAMED, then a count);
+    the paper-like table has none to name."""
+    clean = {c: getattr(conclusions, c)(grid(paper_like), scene) for c in
+             ("one_wavelength_worst", "optimum_damping_when_deeper", "flap_one_beats_flap_two")}
+    assert all("not so" not in v.evidence for v in clean.values())
+    rows = grid(paper_like)
+    for r in rows:  # the diamond's submerged curves made to fall from the least damping; its 1 L pairs made best
+        if r["shape"] == "diamond" and r["wave_condition"] == "wc5":
+            r["capture_factor_total"] = 1 / r["damping"]
+            if r["spacing_wavelengths"] == 1.0:
+                r["power_total_w"] *= 10
+    worst = conclusions.one_wavelength_worst(rows, scene)
+    assert worst.counts["exceptions"] == [f"wc5 diamond nu = {nu} (0.68 L least)" for nu in (10, 40, 100)]
+    optimum = conclusions.optimum_damping_when_deeper(rows, scene)
+    assert optimum.counts["submerged_at_an_end"] == [
+        f"wc5 diamond {layout} (peak at nu = 10)" for layout in ("single", "pair at 0.68 L", "pair at 1 L", "pair at 1.35 L")]
+    assert "; not so: wc5 diamond single (peak at nu = 10), wc5 diamond pair at 0.68 L" in optimum.evidence
+    swapped = [dict(r, power_0_w=r["power_1_w"], power_1_w=r["power_0_w"]) if r["flaps"] == 2 else r for r in rows]
+    flap_one = conclusions.flap_one_beats_flap_two(swapped, scene)
+    assert len(flap_one.counts["exceptions"]) == 36  # every dual row of the table
+    named = flap_one.evidence.split("not so: ")[1]
+    assert named.count(", ") == conclusions.MAX_NAMED - 1 and named.endswith(f"and {36 - conclusions.MAX_NAMED} more")

@@ -7,8 +7,9 @@ TABLE: ``results.parquet`` (or ``results.csv``) of owsc sweep (agents.plot_sweep
 Rows that diverged are left out and counted. Each claim below is a function of the healthy rows that
 returns a Verdict: whether it holds on this table (True / False, or None where the table lacks the rows
 it needs, with the reason), a sentence of evidence and the counts behind it. Claims 5, 7, 9 and 10 name
-the cases, curves or rows against them in their evidence (the first MAX_NAMED) and list them all in their counts. "Best" of a curve is its
-largest value over the table's dampings; a case pairs rows of equal shape, wave condition and damping.
+the cases, curves or rows against them in their evidence (the first MAX_NAMED) and list them all in their
+counts. "Best" of a curve is its largest value over the table's dampings; a case pairs rows of equal shape,
+wave condition and damping.
 
 1. ``rectangular_best``: the rectangular flap absorbs the most (section 5, 1): per layout, spacing and
    condition with two shapes or more, the shape of the best total power; holds where rectangular is

@@ -103,7 +103,7 @@ def _exceptions(labels: list[str]) -> str:
 def _case_label(key: tuple) -> str:
     """A (shape, condition, damping) case of the spacing claims, as 'wc5 elliptical nu = 10'."""
     shape, wc, damping = key
-    return f"{wc} {shape} nu = {damping:g}"
+    return f"{wc} {shape}" + ("" if damping is None else f" nu = {damping:g}")
 
 
 def _curve_label(row: dict) -> str:
@@ -313,7 +313,8 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
     apart = [key for key, g in gap.items() if g[ONE_WAVELENGTH] >= min(v for s, v in g.items() if s != ONE_WAVELENGTH)]
     k = len(gap) - len(apart)
-    others = [f"{_case_label(key)} ({min(gap[key], key=gap[key].get):g} L least)" for key in apart]
+    others = [f"{_case_label(key)} ({min((s for s in gap[key] if s != ONE_WAVELENGTH), key=gap[key].get):g} L least)"
+              for key in apart]
     by_spacing = {}
     for g in gap.values():
         for spacing, v in g.items():

@@ -100,7 +100,15 @@ def test_a_sweep_table_against_the_projection(tmp_path, capsys):
     assert grid_cost.main([str(grid), "--table", str(table)]) == 0
     line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("single_shape-diamond "))
     estimated = next(r for r in grid_cost.project(str(grid)) if r["batch"] == "single_shape-diamond")["steps_estimated"]
-    assert line.endswith(f"2 done, 1 diverged, 900 steps ({900 / estimated:.3f})"), line
+    assert line.endswith(f"2 done, 1 diverged, 900 steps ({900 / estimated:.3f})"), line  # no time a step: the
+    # batch's time a tank takes in the diverged tank's, which stopped early
+
+    # All healthy: the time a step against the projection's is the time ratio over the steps ratio.
+    table.write_text('"case","wall_time_per_tank_s","diverged","steps_per_tank"\n'
+                     '"single_damping-0.5_shape-diamond",10.0,false,900\n"single_damping-2_shape-diamond",12.0,false,1100\n')
+    assert grid_cost.main([str(grid), "--table", str(table)]) == 0
+    line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("single_shape-diamond "))
+    assert line.endswith(f"2 done, 1,000 steps ({1000 / estimated:.3f}), a step {(11.0 / projected) / (1000 / estimated):.3f}"), line
 
 
 def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, capsys):

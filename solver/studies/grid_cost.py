@@ -30,8 +30,9 @@ smaller ones miss.
 rest is projected as left, in projected hours and at the measured over projected ratio: where a grid run in
 pieces stands. Where the table's cases ran on more than one card (its ``device`` column), the ratio is also
 given card by card; where its rows have ``steps_per_tank``, each batch's line sets their mean beside the estimated
-steps, so a batch's ratio can be split into its steps' share and the time a step. With ``--cache-dir`` (the sweep's calibration cache, as ``owsc sweep --cache-dir``), the
-calibrations it holds are not counted as left, as the sweep's time budget counts them, and the layouts whose
+steps and splits the batch's ratio into its steps' share and the time a step ("a step": the time ratio over the
+steps ratio, where none of the batch's tanks diverged). With ``--cache-dir`` (the sweep's calibration cache, as
+``owsc sweep --cache-dir``), the calibrations it holds are not counted as left, as the sweep's time budget counts them, and the layouts whose
 calibration is still to make are named.
 """
 
@@ -267,6 +268,8 @@ def main(argv=None) -> int:
             if counted:
                 mean = sum(counted) / len(counted)
                 measured += f", {mean:,.0f} steps ({mean / r['steps_estimated']:.3f})"
+                if not stopped:  # time ratio over steps ratio: the time a step against the projection's
+                    measured += f", a step {tank / r['tank_gpu_s'] / (mean / r['steps_estimated']):.3f}"
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
               f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank{measured}")
     cases = sum(r["cases_gpu_s"] for r in rows) / 3600

@@ -32,8 +32,8 @@ pieces stands. Where the table's cases ran on more than one card (its ``device``
 given card by card; where its rows have ``steps_per_tank``, each batch's line sets their mean beside the estimated
 steps and splits the batch's ratio into its steps' share and the time a step ("a step": the time ratio over the
 steps ratio, where none of the batch's tanks diverged). With ``--cache-dir`` (the sweep's calibration cache, as
-``owsc sweep --cache-dir``), the calibrations it holds are not counted as left, as the sweep's time budget counts them, and the layouts whose
-calibration is still to make are named.
+``owsc sweep --cache-dir``), the calibrations it holds are not counted as left, as the sweep's time budget
+counts them, and the layouts whose calibration is still to make are named.
 """
 
 from __future__ import annotations
@@ -259,17 +259,19 @@ def main(argv=None) -> int:
         measured = ""
         if r.get("cases_done"):  # the table's own time a tank for this batch (diverged tanks too), against the projection
             tank = r["done_gpu_s"] / r["cases_done"]
+            time_ratio = tank / r["tank_gpu_s"]
             stopped = sum(run.name in diverged for run in runs)
-            measured = (f"  measured {tank:6.2f} s ({tank / r['tank_gpu_s']:.3f}), {r['cases_done']} done"
+            measured = (f"  measured {tank:6.2f} s ({time_ratio:.3f}), {r['cases_done']} done"
                         + (f", {stopped} diverged" if stopped else ""))
             # the steps the healthy tanks took against the estimate (the adaptive step's share of a ratio); a
             # diverged tank's count stops at its divergence, its time a tank does not
             counted = [steps[run.name] for run in runs if run.name in steps and run.name not in diverged]
             if counted:
                 mean = sum(counted) / len(counted)
-                measured += f", {mean:,.0f} steps ({mean / r['steps_estimated']:.3f})"
-                if not stopped:  # time ratio over steps ratio: the time a step against the projection's
-                    measured += f", a step {tank / r['tank_gpu_s'] / (mean / r['steps_estimated']):.3f}"
+                steps_ratio = mean / r["steps_estimated"]
+                measured += f", {mean:,.0f} steps ({steps_ratio:.3f})"
+                if not stopped:  # the time a step against the projection's
+                    measured += f", a step {time_ratio / steps_ratio:.3f}"
         print(f"{r['batch']:<52} {r['cases']:3d} cases  {r['particles_per_tank']:8,d} particles  "
               f"{r['steps_estimated']:8,d} steps  {r['tank_gpu_s']:6.1f} s a tank{measured}")
     cases = sum(r["cases_gpu_s"] for r in rows) / 3600

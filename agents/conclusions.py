@@ -311,10 +311,10 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
                             if r["power_total_w"] > 0 else None)  # the flaps' difference abs(P_I - P_II) / (P_I + P_II)
     if not gap:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
-    apart = [key for key, g in gap.items() if g[ONE_WAVELENGTH] >= min(v for s, v in g.items() if s != ONE_WAVELENGTH)]
+    closest_other = {key: min((s for s in g if s != ONE_WAVELENGTH), key=g.get) for key, g in gap.items()}
+    apart = [key for key, g in gap.items() if g[ONE_WAVELENGTH] >= g[closest_other[key]]]
     k = len(gap) - len(apart)
-    others = [f"{_case_label(key)} ({min((s for s in gap[key] if s != ONE_WAVELENGTH), key=gap[key].get):g} L least)"
-              for key in apart]
+    others = [f"{_case_label(key)} ({closest_other[key]:g} L least)" for key in apart]
     by_spacing = {}
     for g in gap.values():
         for spacing, v in g.items():

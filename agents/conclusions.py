@@ -8,7 +8,9 @@ Rows that diverged are left out and counted. Each claim below is a function of t
 returns a Verdict: whether it holds on this table (True / False, or None where the table lacks the rows
 it needs, with the reason), a sentence of evidence and the counts behind it. Claims 5, 7, 9 and 10 name
 the cases, curves or rows against them in their evidence (the first MAX_NAMED) and list them all in their
-counts. "Best" of a curve is its largest value over the table's dampings; a case pairs rows of equal shape,
+counts. Claims 3, 5, 9 and 10, which hold in most cases, count them per wave condition too and name the
+conditions where they fail (``by_condition``, ``conditions_against``); claims 5 and 10 say there how many
+cases lack a spacing that others have, as a grid still running leaves them. "Best" of a curve is its largest value over the table's dampings; a case pairs rows of equal shape,
 wave condition and damping.
 
 1. ``rectangular_best``: the rectangular flap absorbs the most (section 5, 1): per layout, spacing and
@@ -113,6 +115,36 @@ def _curve_label(row: dict) -> str:
     return f"{row['wave_condition']} {row['shape']} {layout}"
 
 
+def _by_condition(flags, notes: dict | None = None) -> tuple[dict, list, str]:
+    """Tallies a claim's cases per wave condition from (condition, hit) pairs: {condition: [hits, cases]}, the
+    conditions where it fails (hits at most half), and "; by condition: wc1 24 of 24, ..." naming them after it;
+    ``notes`` adds a remark to a condition's count ("wc6 4 of 12 (12 without 1.35 L)")."""
+    counts = {}
+    for wc, hit in flags:
+        tally = counts.setdefault(wc, [0, 0])
+        tally[0] += bool(hit)
+        tally[1] += 1
+    counts = dict(sorted(counts.items()))
+    against = [wc for wc, (k, n) in counts.items() if not _most(k, n)]
+    notes = notes or {}
+    text = "; by condition: " + ", ".join(f"{wc} {k} of {n}" + (f" ({notes[wc]})" if wc in notes else "")
+                                          for wc, (k, n) in counts.items())
+    return counts, against, text + (f"; against it at {', '.join(against)}" if against else "")
+
+
+def _spacings_missing(cases: dict) -> dict:
+    """Per condition of the spacing claims' cases ((shape, condition, damping): {spacing: value}), a remark on the
+    cases that lack a spacing the table's other cases have ("12 without 1.35 L"): their verdict may change with it."""
+    every = sorted({s for spacings in cases.values() for s in spacings})
+    missing = {}
+    for (_, wc, _), spacings in cases.items():
+        for s in every:
+            if s not in spacings:
+                missing.setdefault(wc, {}).setdefault(s, 0)
+                missing[wc][s] += 1
+    return {wc: ", ".join(f"{n} without {s:g} L" for s, n in sorted(m.items())) for wc, m in missing.items()}
+
+
 def _single_and_dual(rows):
     return [r for r in rows if r["flaps"] == 1], [r for r in rows if r["flaps"] == 2]
 
@@ -173,9 +205,12 @@ def dual_beats_single(rows, scene=None) -> Verdict:
     k = sum(d["power_total_w"] > s["power_total_w"] for d, s in pairs)
     ratio, case = min(_ratios(pairs, 1.0), default=(None, None))
     least = f"; least ratio dual / single {ratio:.3f} ({case})" if case else ""
+    by_wc, against, by_wc_text = _by_condition((d["wave_condition"], d["power_total_w"] > s["power_total_w"])
+                                               for d, s in pairs)
     return Verdict("dual_beats_single", paper, _most(k, len(pairs)),
-                   f"dual total above the single power in {k} of {len(pairs)} cases{least}",
-                   {"cases": len(pairs), "above": k, "min_ratio": ratio, "min_case": case})
+                   f"dual total above the single power in {k} of {len(pairs)} cases{least}{by_wc_text}",
+                   {"cases": len(pairs), "above": k, "min_ratio": ratio, "min_case": case,
+                    "by_condition": by_wc, "conditions_against": against})
 
 
 def dual_below_two_singles(rows, scene=None) -> Verdict:
@@ -193,17 +228,20 @@ def dual_below_two_singles(rows, scene=None) -> Verdict:
 
 def one_wavelength_worst(rows, scene=None) -> Verdict:
     paper = "A spacing of one wavelength is the worst: the flaps move in phase (section 5, 3)."
-    worst = {key: min(spacings, key=spacings.get)
-             for key, spacings in cases_by_spacing(rows, lambda r: r["power_total_w"]).items()}
+    cases = cases_by_spacing(rows, lambda r: r["power_total_w"])
+    worst = {key: min(spacings, key=spacings.get) for key, spacings in cases.items()}
     if not worst:
         return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
     tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
     k = list(worst.values()).count(ONE_WAVELENGTH)
     others = [f"{_case_label(key)} ({s:g} L least)" for key, s in worst.items() if s != ONE_WAVELENGTH]
+    by_wc, against, by_wc_text = _by_condition(((key[1], s == ONE_WAVELENGTH) for key, s in worst.items()),
+                                               _spacings_missing(cases))
     return Verdict("one_wavelength_worst", paper, _most(k, len(worst)),
                    f"1 L gives the least dual total in {k} of {len(worst)} cases ("
-                   + ", ".join(f"{s}: {c}" for s, c in tally.items()) + ")" + _exceptions(others),
-                   {"cases": len(worst), "worst_counts": tally, "exceptions": others})
+                   + ", ".join(f"{s}: {c}" for s, c in tally.items()) + ")" + _exceptions(others) + by_wc_text,
+                   {"cases": len(worst), "worst_counts": tally, "exceptions": others,
+                    "by_condition": by_wc, "conditions_against": against})
 
 
 def cf_falls_with_depth(rows, scene) -> Verdict:
@@ -298,10 +336,13 @@ def flap_one_beats_flap_two(rows, scene=None) -> Verdict:
     by_spacing = {_spacing(s[0]): sum(r["power_0_w"] > r["power_1_w"] for r in g) / len(g)
                   for s, g in _by(dual, "spacing_wavelengths").items()}
     others = [r["case"] for r in dual if r["power_0_w"] <= r["power_1_w"]]
+    by_wc, against, by_wc_text = _by_condition((r["wave_condition"], r["power_0_w"] > r["power_1_w"]) for r in dual)
     return Verdict("flap_one_beats_flap_two", paper, _most(k, len(dual)),
                    f"flap I absorbs more in {k} of {len(dual)} dual rows (" +
-                   ", ".join(f"{s}: {100 * f:.0f} %" for s, f in by_spacing.items()) + ")" + _exceptions(others),
-                   {"rows": len(dual), "flap_one_more": k, "fraction_by_spacing": by_spacing, "exceptions": others})
+                   ", ".join(f"{s}: {100 * f:.0f} %" for s, f in by_spacing.items()) + ")" + _exceptions(others)
+                   + by_wc_text,
+                   {"rows": len(dual), "flap_one_more": k, "fraction_by_spacing": by_spacing, "exceptions": others,
+                    "by_condition": by_wc, "conditions_against": against})
 
 
 def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
@@ -321,11 +362,12 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
             by_spacing.setdefault(spacing, []).append(v)
     ranges = {_spacing(s): [min(vs), max(vs)] for s, vs in sorted(by_spacing.items())}
     spread = ", ".join(f"{name}: {lo:.2f}-{hi:.2f}" for name, (lo, hi) in ranges.items())
+    by_wc, against, by_wc_text = _by_condition(((key[1], key not in apart) for key in gap), _spacings_missing(gap))
     return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
                    f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "
-                   f"(its range by spacing: {spread}){_exceptions(others)}",
-                   {"cases": len(gap), "closest_at_one_wavelength": k,
-                    "difference_range_by_spacing": ranges, "exceptions": others})
+                   f"(its range by spacing: {spread}){_exceptions(others)}{by_wc_text}",
+                   {"cases": len(gap), "closest_at_one_wavelength": k, "difference_range_by_spacing": ranges,
+                    "exceptions": others, "by_condition": by_wc, "conditions_against": against})
 
 
 CLAIMS = (rectangular_best, single_cf_at_most_half, dual_beats_single, dual_below_two_singles,
@@ -362,8 +404,15 @@ def markdown(results: list[Verdict], table: Path, rows: int, diverged: int) -> s
     lines = [f"# The paper's conclusions on `{table}`", "",
              f"{rows} rows, {diverged} diverged (left out). Written by `owsc conclusions` (agents/conclusions.py).", "",
              "| # | claim | the paper | this table | evidence |", "|---:|---|---|---|---|"]
-    lines += [f"| {i} | `{v.claim}` | {v.paper} | **{word[v.holds]}** | {v.evidence} |" for i, v in enumerate(results, 1)]
+    lines += [f"| {i} | `{v.claim}` | {v.paper} | **{word[v.holds]}**{_but_not_at(v)} | {v.evidence} |"
+              for i, v in enumerate(results, 1)]
     return "\n".join(lines) + "\n"
+
+
+def _but_not_at(v: Verdict) -> str:
+    """", not at wc6" after a claim that holds over the table but fails at some of its conditions."""
+    against = v.counts.get("conditions_against") if v.holds else None
+    return f", not at {', '.join(against)}" if against else ""
 
 
 def _parser() -> argparse.ArgumentParser:

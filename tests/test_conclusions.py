@@ -204,5 +204,32 @@ def test_each_claims_exceptions_are_named_and_only_the_first_few():
     swapped = [dict(r, power_0_w=r["power_1_w"], power_1_w=r["power_0_w"]) if r["flaps"] == 2 else r for r in rows]
     flap_one = conclusions.flap_one_beats_flap_two(swapped, scene)
     assert len(flap_one.counts["exceptions"]) == 36  # every dual row of the table
-    named = flap_one.evidence.split("not so: ")[1]
+    named = flap_one.evidence.split("not so: ")[1].split("; by condition")[0]
     assert named.count(", ") == conclusions.MAX_NAMED - 1 and named.endswith(f"and {36 - conclusions.MAX_NAMED} more")
+
+
+def test_the_case_counting_claims_are_tallied_per_condition_and_name_where_they_fail():
+    """Claims 3, 5, 9 and 10 count their cases per wave condition. With wc5's 1 L pairs made the best and their
+    flaps swapped, claims 5 and 9 still hold over the table (wc1 and wc4 for them) but fail at wc5, and say so in
+    the evidence, the counts and the verdict's cell; wc5's 1.35 L rows left out are named as missing there."""
+    rows = grid(paper_like, wcs=("wc1", "wc4", "wc5"))
+    clean = conclusions.one_wavelength_worst(rows, scene)
+    assert clean.counts["by_condition"] == {"wc1": [6, 6], "wc4": [6, 6], "wc5": [6, 6]}
+    assert clean.counts["conditions_against"] == [] and "against it" not in clean.evidence
+    rows = [r for r in rows if not (r["wave_condition"] == "wc5" and r["spacing_wavelengths"] == 1.35)]
+    for r in rows:
+        if r["wave_condition"] == "wc5" and r["spacing_wavelengths"] == 1.0:
+            r["power_total_w"] *= 10
+            r["power_0_w"], r["power_1_w"] = r["power_1_w"] * 10, r["power_0_w"] * 10
+    worst = conclusions.one_wavelength_worst(rows, scene)
+    assert worst.holds is True and worst.counts["by_condition"]["wc5"] == [0, 6]
+    assert worst.counts["conditions_against"] == ["wc5"]
+    assert "by condition: wc1 6 of 6, wc4 6 of 6, wc5 0 of 6 (6 without 1.35 L); against it at wc5" in worst.evidence
+    flap_one = conclusions.flap_one_beats_flap_two(rows, scene)
+    assert flap_one.counts["by_condition"] == {"wc1": [18, 18], "wc4": [18, 18], "wc5": [6, 12]}
+    assert flap_one.holds is True and flap_one.counts["conditions_against"] == ["wc5"]
+    closest = conclusions.flaps_closest_at_one_wavelength(rows, scene)
+    assert closest.counts["by_condition"]["wc5"] == [6, 6] and closest.counts["conditions_against"] == []
+    assert conclusions.dual_beats_single(rows, scene).counts["by_condition"]["wc5"] == [12, 12]
+    table = conclusions.markdown([worst, closest], "t.parquet", len(rows), 0)
+    assert "| **holds**, not at wc5 |" in table and table.count("not at") == 1

@@ -19,6 +19,10 @@ solver.running.output.write_png), a colour and marker per flap shape:
   damping, a panel per wave condition (down) and spacing (across).
 - ``dual_vs_single.png`` (Figs. 14-16): dual total power over twice the single power of the same shape,
   condition and damping (1: no interaction; the paper plots this minus 1), panels as above.
+- ``one_wavelength.png`` (the paper's section 5, 3: one wavelength the worst spacing): dual, the total power of the
+  1 L pair over the least of the other spacings' of the same shape, condition and damping, against damping, a
+  panel per wave condition (below 1: 1 L the worst); hollow markers where the case lacks a spacing that other
+  cases of the table have (a grid still running), so that its ratio may yet fall.
 - ``power_by_shape.png`` (Fig. 18): bars of the best total power over the dampings, per shape, grouped by
   wave condition; a panel for the single flap and one per dual spacing.
 - ``speed_accuracy.png``, with ``--compare TABLE2`` (the same cases at another resolution): for each case
@@ -339,6 +343,42 @@ def plot_dual_vs_single(dual: list[dict], single: list[dict]):
     return fig
 
 
+def plot_one_wavelength(dual: list[dict]):
+    """The 1 L pair's total over the least of the other spacings': a figure, or why there is none."""
+    if not dual:
+        return "no dual-flap case"
+    cases = cases_by_spacing(dual, lambda r: r["power_total_w"])
+    ratios = [{"shape": shape, "wave_condition": wc, "damping": nu, "ratio": g[ONE_WAVELENGTH] / least, "spacings": len(g)}
+              for (shape, wc, nu), g in cases.items()
+              if (least := min(v for s, v in g.items() if s != ONE_WAVELENGTH)) > 0]
+    if not ratios:
+        return "no dual case with spacing 1 L and another whose other spacings absorbed anything"
+    every = len({s for g in cases.values() for s in g})
+    conds = sorted({r["wave_condition"] for r in ratios}, key=_key)
+    ncols = min(3, len(conds))
+    fig, axes = _subplots(-(-len(conds) // ncols), ncols)
+    for i in range(len(conds), axes.size):
+        axes.flat[i].set_visible(False)
+    shapes = sorted({r["shape"] for r in ratios}, key=_key)
+    lo, hi = min(min(r["ratio"] for r in ratios), 1.0), max(max(r["ratio"] for r in ratios), 1.0)
+    pad = max(0.05 * (hi - lo), 0.02)
+    for ax, ((cond,), rows) in zip(axes.flat, sorted(_by(ratios, "wave_condition").items(), key=lambda kv: _key(kv[0][0]))):
+        ax.set_ylim(lo - pad, hi + pad)  # one scale for every condition: the penalty of 1 L compares across them
+        ax.axhline(1.0, color="k", lw=0.8)
+        for (shape,), g in _by(rows, "shape").items():
+            g = sorted(g, key=lambda r: r["damping"])
+            style = _style(shape)
+            ax.plot([r["damping"] for r in g], [r["ratio"] for r in g], "-", color=style["color"])
+            for complete in (True, False):
+                pts = [r for r in g if (r["spacings"] == every) == complete]
+                ax.plot([r["damping"] for r in pts], [r["ratio"] for r in pts], ls="none", marker=style["marker"],
+                        color=style["color"], mfc=style["color"] if complete else "none")
+        _finish(ax, cond, "P 1 L / least P other spacings", legend=False)
+    _shared_legend(fig, axes, len(conds), shapes, [("every spacing of the table", {"marker": "o", "ls": "none"}),
+                                                   ("a spacing missing", {"marker": "o", "ls": "none", "mfc": "none"})])
+    return fig
+
+
 def plot_power_by_shape(single: list[dict], dual: list[dict]):
     """Fig. 18: a figure, or why there is none."""
     panels = ([("single flap", single)] if single else []) + [
@@ -438,6 +478,7 @@ def main(argv: list[str] | None = None) -> int:
     figures = {"cf_vs_damping": lambda: plot_cf_vs_damping(single, theory_source(table, notes)),
                "power_per_flap": lambda: plot_power_per_flap(dual),
                "dual_vs_single": lambda: plot_dual_vs_single(dual, single),
+               "one_wavelength": lambda: plot_one_wavelength(dual),
                "power_by_shape": lambda: plot_power_by_shape(single, dual),
                "speed_accuracy": lambda: acc if isinstance(acc, str) else plot_speed_accuracy(acc)}
     written, skipped = [], {}

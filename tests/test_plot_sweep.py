@@ -38,7 +38,8 @@ def test_every_figure_of_a_paper_like_table(tmp_path, capsys):
     out = tmp_path / "figs"
     assert cli.main(["plot-sweep", str(table), "--out", str(out)]) == 0
     meta = figures_json(out)
-    assert meta["written"] == ["cf_vs_damping.png", "power_per_flap.png", "dual_vs_single.png", "power_by_shape.png"]
+    assert meta["written"] == ["cf_vs_damping.png", "power_per_flap.png", "dual_vs_single.png", "one_wavelength.png",
+                               "power_by_shape.png"]
     assert list(meta["skipped"]) == ["speed_accuracy.png"]
     assert (meta["rows"], meta["diverged"]) == (37, 1)
     for name in meta["written"]:
@@ -52,9 +53,31 @@ def test_without_dual_rows_figures_2_3_are_skipped(tmp_path, capsys):
     assert plot_sweep.main([str(table)]) == 0  # --out: the table's folder
     meta = figures_json(tmp_path)
     assert meta["written"] == ["cf_vs_damping.png", "power_by_shape.png"]
-    assert meta["skipped"]["power_per_flap.png"] == meta["skipped"]["dual_vs_single.png"] == "no dual-flap case"
+    assert (meta["skipped"]["power_per_flap.png"] == meta["skipped"]["dual_vs_single.png"]
+            == meta["skipped"]["one_wavelength.png"] == "no dual-flap case")
     assert "power_per_flap.png skipped: no dual-flap case" in capsys.readouterr().out
     assert not (tmp_path / "power_per_flap.png").exists()
+
+
+def test_one_wavelength_over_the_other_spacings_least_and_the_cases_short_of_a_spacing():
+    """one_wavelength.png: per condition, the 1 L pair's total over the least of the other spacings'. The
+    paper-like pairs give 1.9 p at 0.68 and 1 L; wc4 gets 1.35 L pairs of 1.5 p, the least there (1.9 / 1.5),
+    and wc5, without them, keeps 1.0 with hollow markers (a spacing missing)."""
+    rows = [r for r in paper_rows() if r["flaps"] == 2]
+    rows += [row(f"dual_wc4_{shape}_{nu:g}_1.35", [1.0 * p, 0.5 * p], shape, "wc4", nu, 1.35)
+             for k, shape in enumerate(("rectangular", "diamond")) for nu in (10.0, 40.0, 100.0)
+             for p in [0.5 + 0.1 * k + nu / 200]]
+    fig = plot_sweep.plot_one_wavelength(rows)
+    wc4, wc5 = fig.axes[0], fig.axes[1]
+    assert (wc4.get_title(), wc5.get_title()) == ("wc4", "wc5")
+    points = {ax.get_title(): [ln for ln in ax.get_lines() if ln.get_marker() not in (None, "None", "")
+                               and len(ln.get_xdata())] for ax in (wc4, wc5)}  # the cases' markers, by panel
+    assert sum(len(ln.get_xdata()) for ln in points["wc4"]) == sum(len(ln.get_xdata()) for ln in points["wc5"]) == 6
+    assert all(y == pytest.approx(1.9 / 1.5) for ln in points["wc4"] for y in ln.get_ydata())
+    assert all(y == pytest.approx(1.0) for ln in points["wc5"] for y in ln.get_ydata())
+    hollow = {title: {ln.get_markerfacecolor() == "none" for ln in lines} for title, lines in points.items()}
+    assert hollow == {"wc4": {False}, "wc5": {True}}  # wc4 has every spacing, wc5 lacks 1.35 L
+    assert wc4.get_ylim() == wc5.get_ylim()  # one scale across conditions
 
 
 def test_linear_theory_curve_holds_the_optimum():

@@ -10,8 +10,9 @@ it needs, with the reason), a sentence of evidence and the counts behind it. Cla
 the cases, curves or rows against them in their evidence (the first MAX_NAMED) and list them all in their
 counts. Claims 3, 5, 9 and 10, which hold in most cases, count them per wave condition too and name the
 conditions where they fail (``by_condition``, ``conditions_against``); claims 5 and 10 say there how many
-cases lack a spacing that others have, as a grid still running leaves them. "Best" of a curve is its largest value over the table's dampings; a case pairs rows of equal shape,
-wave condition and damping.
+cases lack a spacing of the table's dual rows, as a grid still running leaves them (a spacing added can only
+take cases from 1 L). "Best" of a curve is its largest value over the table's dampings; a case pairs rows of
+equal shape, wave condition and damping.
 
 1. ``rectangular_best``: the rectangular flap absorbs the most (section 5, 1): per layout, spacing and
    condition with two shapes or more, the shape of the best total power; holds where rectangular is
@@ -59,7 +60,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import dual_ranges
-from .plot_sweep import ONE_WAVELENGTH, _by, _spacing, cases_by_spacing, config_for, healthy, read_table
+from .plot_sweep import (ONE_WAVELENGTH, _by, _key, _spacing, cases_by_spacing, config_for, dual_spacings, healthy,
+                         one_wavelength_least, read_table)
 
 SINGLE_CF_LIMIT = 0.5  # a 2D body radiating symmetrically absorbs at most half the incident flux
 # Water within this of the flap's top is level with it: WC3-4's 0.448 m stands 3 mm over the 0.445 m flap,
@@ -124,7 +126,7 @@ def _by_condition(flags, notes: dict | None = None) -> tuple[dict, list, str]:
         tally = counts.setdefault(wc, [0, 0])
         tally[0] += bool(hit)
         tally[1] += 1
-    counts = dict(sorted(counts.items()))
+    counts = dict(sorted(counts.items(), key=lambda kv: _key(kv[0])))
     against = [wc for wc, (k, n) in counts.items() if not _most(k, n)]
     notes = notes or {}
     text = "; by condition: " + ", ".join(f"{wc} {k} of {n}" + (f" ({notes[wc]})" if wc in notes else "")
@@ -132,10 +134,11 @@ def _by_condition(flags, notes: dict | None = None) -> tuple[dict, list, str]:
     return counts, against, text + (f"; against it at {', '.join(against)}" if against else "")
 
 
-def _spacings_missing(cases: dict) -> dict:
+def _spacings_missing(cases: dict, rows: list[dict]) -> dict:
     """Per condition of the spacing claims' cases ((shape, condition, damping): {spacing: value}), a remark on the
-    cases that lack a spacing the table's other cases have ("12 without 1.35 L"): their verdict may change with it."""
-    every = sorted({s for spacings in cases.values() for s in spacings})
+    cases that lack a spacing of the table's dual rows ("12 without 1.35 L"): a grid still running. A spacing
+    added can only take cases from 1 L, so the claim's count there can only fall."""
+    every = dual_spacings(rows)
     missing = {}
     for (_, wc, _), spacings in cases.items():
         for s in every:
@@ -229,14 +232,16 @@ def dual_below_two_singles(rows, scene=None) -> Verdict:
 def one_wavelength_worst(rows, scene=None) -> Verdict:
     paper = "A spacing of one wavelength is the worst: the flaps move in phase (section 5, 3)."
     cases = cases_by_spacing(rows, lambda r: r["power_total_w"])
-    worst = {key: min(spacings, key=spacings.get) for key, spacings in cases.items()}
+    # the spacing of the least total; 1 L only where it is below every other (a tie is not the worst)
+    worst = {key: ONE_WAVELENGTH if one_wavelength_least(spacings) else
+             min((s for s in spacings if s != ONE_WAVELENGTH), key=spacings.get) for key, spacings in cases.items()}
     if not worst:
         return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
     tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
     k = list(worst.values()).count(ONE_WAVELENGTH)
     others = [f"{_case_label(key)} ({s:g} L least)" for key, s in worst.items() if s != ONE_WAVELENGTH]
     by_wc, against, by_wc_text = _by_condition(((key[1], s == ONE_WAVELENGTH) for key, s in worst.items()),
-                                               _spacings_missing(cases))
+                                               _spacings_missing(cases, rows))
     return Verdict("one_wavelength_worst", paper, _most(k, len(worst)),
                    f"1 L gives the least dual total in {k} of {len(worst)} cases ("
                    + ", ".join(f"{s}: {c}" for s, c in tally.items()) + ")" + _exceptions(others) + by_wc_text,
@@ -362,7 +367,8 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
             by_spacing.setdefault(spacing, []).append(v)
     ranges = {_spacing(s): [min(vs), max(vs)] for s, vs in sorted(by_spacing.items())}
     spread = ", ".join(f"{name}: {lo:.2f}-{hi:.2f}" for name, (lo, hi) in ranges.items())
-    by_wc, against, by_wc_text = _by_condition(((key[1], key not in apart) for key in gap), _spacings_missing(gap))
+    by_wc, against, by_wc_text = _by_condition(((key[1], key not in apart) for key in gap),
+                                               _spacings_missing(gap, rows))
     return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
                    f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "
                    f"(its range by spacing: {spread}){_exceptions(others)}{by_wc_text}",

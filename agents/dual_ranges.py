@@ -25,7 +25,7 @@ verdicts, so the figures quoted from them can be rerun.
 
 from __future__ import annotations
 
-from .plot_sweep import ONE_WAVELENGTH, _by, _key, cases_by_spacing
+from .plot_sweep import _by, _key, cases_by_spacing, one_wavelength_least, over_the_others_least
 
 # ratio -> its column heading in the markdown
 RATIOS = {"dual_over_single": "dual / single", "dual_over_two_singles": "dual / (2 x single)",
@@ -78,10 +78,9 @@ def one_wavelength(rows: list[dict]) -> list[dict]:
     out = []
     for wc, shape in sorted(by_shape, key=lambda k: [_key(v) for v in k]):
         totals = by_shape[(wc, shape)]
-        least = [min(v for s, v in t.items() if s != ONE_WAVELENGTH) for t in totals]
-        ratios = [r for t, m in zip(totals, least) if (r := _ratio(t[ONE_WAVELENGTH], m)) is not None]
+        ratios = [r for t in totals if (r := over_the_others_least(t)) is not None]
         out.append({"wave_condition": wc, "shape": shape, "cases": len(totals),
-                    "one_wavelength_least": sum(t[ONE_WAVELENGTH] < m for t, m in zip(totals, least)),
+                    "one_wavelength_least": sum(one_wavelength_least(t) for t in totals),
                     "over_next_least": [min(ratios), max(ratios)] if ratios else None})
     return out
 

@@ -21,8 +21,8 @@ solver.running.output.write_png), a colour and marker per flap shape:
   condition and damping (1: no interaction; the paper plots this minus 1), panels as above.
 - ``one_wavelength.png`` (the paper's section 5, 3: one wavelength the worst spacing): dual, the total power of the
   1 L pair over the least of the other spacings' of the same shape, condition and damping, against damping, a
-  panel per wave condition (below 1: 1 L the worst); hollow markers where the case lacks a spacing that other
-  cases of the table have (a grid still running), so that its ratio may yet fall.
+  panel per wave condition (below 1: 1 L the worst), one scale for all; hollow markers where the case lacks a
+  spacing of the table's dual rows (a grid still running): its ratio can only rise with it.
 - ``power_by_shape.png`` (Fig. 18): bars of the best total power over the dampings, per shape, grouped by
   wave condition; a panel for the single flap and one per dual spacing.
 - ``speed_accuracy.png``, with ``--compare TABLE2`` (the same cases at another resolution): for each case
@@ -138,6 +138,32 @@ def cases_by_spacing(rows: list[dict], value) -> dict[tuple, dict[float, float]]
         if ONE_WAVELENGTH in spacings and len(spacings) >= 2:
             cases[key] = spacings
     return cases
+
+
+def dual_spacings(rows: list[dict]) -> list[float]:
+    """The spacings of the table's dual rows, sorted (flaps placed by x left out)."""
+    return sorted({r["spacing_wavelengths"] for r in rows if r["flaps"] == 2 and r["spacing_wavelengths"] is not None})
+
+
+def over_the_others_least(spacings: dict[float, float]) -> float | None:
+    """A case of cases_by_spacing: its 1 L value over the least of its other spacings' (None where that least is
+    not above zero)."""
+    least = min(v for s, v in spacings.items() if s != ONE_WAVELENGTH)
+    return spacings[ONE_WAVELENGTH] / least if least > 0 else None
+
+
+def one_wavelength_least(spacings: dict[float, float]) -> bool:
+    """A case of cases_by_spacing: whether its 1 L value is below every other spacing's (a tie is not)."""
+    return all(spacings[ONE_WAVELENGTH] < v for s, v in spacings.items() if s != ONE_WAVELENGTH)
+
+
+def _condition_grid(n: int):
+    """A figure of n panels, three across, the spare ones hidden: (fig, axes)."""
+    ncols = min(3, n)
+    fig, axes = _subplots(-(-n // ncols), ncols)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, axes
 
 
 def _style(shape: str) -> dict:
@@ -280,10 +306,7 @@ def plot_cf_vs_damping(single: list[dict], theory):
     if not single:
         return "no single-flap case"
     panels = _by(single, "wave_condition")
-    ncols = min(3, len(panels))
-    fig, axes = _subplots(-(-len(panels) // ncols), ncols)
-    for ax in axes.flat[len(panels):]:
-        ax.set_visible(False)
+    fig, axes = _condition_grid(len(panels))
     drawn = {"window"}  # the kinds of curve drawn, for the legend
     for ax, ((wc,), rows) in zip(axes.flat, panels.items()):
         nu_max, missing = 1.1 * max(r["damping"] for r in rows), []
@@ -347,35 +370,31 @@ def plot_one_wavelength(dual: list[dict]):
     """The 1 L pair's total over the least of the other spacings': a figure, or why there is none."""
     if not dual:
         return "no dual-flap case"
-    cases = cases_by_spacing(dual, lambda r: r["power_total_w"])
-    ratios = [{"shape": shape, "wave_condition": wc, "damping": nu, "ratio": g[ONE_WAVELENGTH] / least, "spacings": len(g)}
-              for (shape, wc, nu), g in cases.items()
-              if (least := min(v for s, v in g.items() if s != ONE_WAVELENGTH)) > 0]
+    every = set(dual_spacings(dual))
+    ratios = [{"shape": shape, "wave_condition": wc, "damping": nu, "ratio": ratio, "complete": every <= set(g)}
+              for (shape, wc, nu), g in cases_by_spacing(dual, lambda r: r["power_total_w"]).items()
+              if (ratio := over_the_others_least(g)) is not None]
     if not ratios:
         return "no dual case with spacing 1 L and another whose other spacings absorbed anything"
-    every = len({s for g in cases.values() for s in g})
-    conds = sorted({r["wave_condition"] for r in ratios}, key=_key)
-    ncols = min(3, len(conds))
-    fig, axes = _subplots(-(-len(conds) // ncols), ncols)
-    for i in range(len(conds), axes.size):
-        axes.flat[i].set_visible(False)
-    shapes = sorted({r["shape"] for r in ratios}, key=_key)
+    panels = _by(ratios, "wave_condition")
+    fig, axes = _condition_grid(len(panels))
     lo, hi = min(min(r["ratio"] for r in ratios), 1.0), max(max(r["ratio"] for r in ratios), 1.0)
     pad = max(0.05 * (hi - lo), 0.02)
-    for ax, ((cond,), rows) in zip(axes.flat, sorted(_by(ratios, "wave_condition").items(), key=lambda kv: _key(kv[0][0]))):
+    for ax, ((wc,), rows) in zip(axes.flat, panels.items()):
         ax.set_ylim(lo - pad, hi + pad)  # one scale for every condition: the penalty of 1 L compares across them
         ax.axhline(1.0, color="k", lw=0.8)
         for (shape,), g in _by(rows, "shape").items():
-            g = sorted(g, key=lambda r: r["damping"])
             style = _style(shape)
             ax.plot([r["damping"] for r in g], [r["ratio"] for r in g], "-", color=style["color"])
             for complete in (True, False):
-                pts = [r for r in g if (r["spacings"] == every) == complete]
+                pts = [r for r in g if r["complete"] == complete]
                 ax.plot([r["damping"] for r in pts], [r["ratio"] for r in pts], ls="none", marker=style["marker"],
                         color=style["color"], mfc=style["color"] if complete else "none")
-        _finish(ax, cond, "P 1 L / least P other spacings", legend=False)
-    _shared_legend(fig, axes, len(conds), shapes, [("every spacing of the table", {"marker": "o", "ls": "none"}),
-                                                   ("a spacing missing", {"marker": "o", "ls": "none", "mfc": "none"})])
+        _finish(ax, wc, "P 1 L / least P other spacings", legend=False)
+    kinds = [("every spacing of the table", {"marker": "o", "ls": "none"})]
+    if not all(r["complete"] for r in ratios):
+        kinds.append(("a spacing missing", {"marker": "o", "ls": "none", "mfc": "none"}))
+    _shared_legend(fig, axes, len(panels), sorted({r["shape"] for r in ratios}, key=_key), kinds)
     return fig
 
 

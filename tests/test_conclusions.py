@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from agents import cli, conclusions
+from agents import cli, conclusions, dual_ranges
 from helpers import sweep_row as row, write_sweep_table as write
 
 # wc1: 0.358 m of water (the flap of 0.445 m pierces the surface); wc5: 0.538 m (the flap is submerged)
@@ -231,5 +231,25 @@ def test_the_case_counting_claims_are_tallied_per_condition_and_name_where_they_
     closest = conclusions.flaps_closest_at_one_wavelength(rows, scene)
     assert closest.counts["by_condition"]["wc5"] == [6, 6] and closest.counts["conditions_against"] == []
     assert conclusions.dual_beats_single(rows, scene).counts["by_condition"]["wc5"] == [12, 12]
-    table = conclusions.markdown([worst, closest], "t.parquet", len(rows), 0)
-    assert "| **holds**, not at wc5 |" in table and table.count("not at") == 1
+    assert flap_one.evidence.endswith("by condition: wc1 18 of 18, wc4 18 of 18, wc5 6 of 12; against it at wc5")
+    table = conclusions.markdown([worst, flap_one, closest], "t.parquet", len(rows), 0)
+    assert table.count("| **holds**, not at wc5 |") == 2 and table.count("not at") == 2
+
+
+def test_a_tie_is_not_the_worst_and_a_spacing_is_missing_wherever_a_dual_row_has_it():
+    """wc1's pairs at 1 L and 0.68 L made equal, its 1.35 L rows left out: no case has 1 L the least. wc4
+    keeps 1.35 L only for the diamond, whose 1 L rows are left out, so 1.35 L lies only in cases the spacing claims
+    do not count, yet wc1's and wc4's rectangular cases still lack it. wc1's pairs, weaker than one flap, fail
+    claim 3 there."""
+    rows = [r for r in grid(paper_like, wcs=("wc1", "wc4")) if not (
+        r["spacing_wavelengths"] == 1.35 and (r["wave_condition"] == "wc1" or r["shape"] == "rectangular")
+        or r["spacing_wavelengths"] == 1.0 and r["wave_condition"] == "wc4" and r["shape"] == "diamond")]
+    for r in rows:
+        if r["wave_condition"] == "wc1" and r["flaps"] == 2:  # 0.68 and 1 L tied, each below one flap
+            r["power_total_w"] = 1e-3
+    worst = conclusions.one_wavelength_worst(rows, scene)
+    assert worst.counts["by_condition"] == {"wc1": [0, 6], "wc4": [3, 3]}
+    assert "wc1 0 of 6 (6 without 1.35 L), wc4 3 of 3 (3 without 1.35 L)" in worst.evidence
+    assert [r["one_wavelength_least"] for r in dual_ranges.one_wavelength(rows)] == [0, 0, 3]
+    single = conclusions.dual_beats_single(rows, scene)
+    assert single.counts["by_condition"]["wc1"] == [0, 12] and single.counts["conditions_against"] == ["wc1"]

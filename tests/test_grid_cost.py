@@ -129,8 +129,14 @@ def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, cap
     before = {r["batch"]: r for r in grid_cost.project(str(grid), cache_dir=tmp_path / "cache", **kw)}
     assert before["dual"]["left_gpu_s"] > 2 * before["dual"]["tank_gpu_s"] and not before["dual"]["calibration_cached"]
     assert before["dual"]["calibration_left"] and not before["single"]["calibration_left"]
+    # what is left apart: the cases, and the calibration (the summary's grid total takes the cases alone)
+    assert before["dual"]["left_calibration_gpu_s"] == pytest.approx(before["dual"]["calibration_gpu_s"])
+    assert before["dual"]["calibration_gpu_s"] > 0
+    assert before["dual"]["left_cases_gpu_s"] == pytest.approx(2 * before["dual"]["tank_gpu_s"])
     assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path)]) == 0
-    assert "calibrations still to make for the cases left, by " + str(tmp_path) + ": 1 (dual)" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "calibrations still to make for the cases left, by " + str(tmp_path) + ": 1 (dual)" in out
+    assert "GPU-hours of cases for the grid; and 1 calibration, " in out
     path = result_path(key, tmp_path / "cache")
     path.parent.mkdir(parents=True)
     path.write_text("{}")
@@ -138,8 +144,11 @@ def test_a_cached_calibration_is_not_left_and_the_others_are_named(tmp_path, cap
     assert after["dual"]["calibration_cached"] and not after["dual"]["calibration_left"]
     assert after["dual"]["left_gpu_s"] == pytest.approx(2 * after["dual"]["tank_gpu_s"])
     assert after["single"]["left_gpu_s"] == pytest.approx(before["single"]["left_gpu_s"])  # made by its done case
+    assert after["dual"]["left_calibration_gpu_s"] == 0
     assert grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path / "cache")]) == 0
-    assert "calibrations still to make for the cases left, by " + str(tmp_path / "cache") + ": 0\n" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "calibrations still to make for the cases left, by " + str(tmp_path / "cache") + ": 0\n" in out
+    assert "GPU-hours of cases for the grid; no calibration left" in out
     with pytest.raises(SystemExit):
         grid_cost.main([str(grid), "--table", str(table), "--cache-dir", str(tmp_path / "nowhere")])
     assert "--cache-dir: no such folder" in capsys.readouterr().err

@@ -27,7 +27,8 @@ smaller ones miss.
 
 ``--table`` reads an ``owsc sweep`` table of the grid: its cases are done, their measured GPU seconds
 (``wall_time_per_tank_s``, calibrations not included) set beside this projection of the same cases, and the
-rest is projected as left, in projected hours and at the measured over projected ratio: where a grid run in
+rest is projected as left, in projected hours and at the measured over projected ratio, the cases apart from
+the calibrations left (the grid's cases: the measured and, at that ratio, those left): where a grid run in
 pieces stands. Where the table's cases ran on more than one card (its ``device`` column), the ratio is also
 given card by card; where its rows have ``steps_per_tank``, each batch's line sets their mean beside the estimated
 steps and splits the batch's ratio into its steps' share and the time a step ("a step": the time ratio over the
@@ -118,9 +119,9 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     (KEY=VALUE, as ``owsc sweep --set``) on top of every case. With ``done`` (case name -> measured GPU
     seconds a tank, a sweep table's ``wall_time_per_tank_s``), each row also has ``cases_done``,
     ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases), ``left_gpu_s``
-    (the projection of its other cases, with its calibration unless a done case shares that calibration or
-    ``cache_dir``, a calibration cache as ``owsc sweep --cache-dir``'s, holds it) and ``calibration_left``
-    (whether that calibration is counted there); ``calibration_cached``: whether ``cache_dir`` holds it.
+    (the projection of its other cases, ``left_cases_gpu_s``, and of its calibration, ``left_calibration_gpu_s``,
+    unless a done case shares that calibration or ``cache_dir``, a calibration cache as ``owsc sweep
+    --cache-dir``'s, holds it) and ``calibration_left`` (whether that calibration is counted there); ``calibration_cached``: whether ``cache_dir`` holds it.
     ``batches``: ``grid_batches(grid)`` where the caller has it already (the rows follow its order)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
@@ -157,6 +158,8 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
             pending_calibration = calibration_s if calibration is None or calibration[0] not in made else 0.0
             row.update({"cases_done": len(finished), "done_gpu_s": sum(done[n] for n in finished),
                         "done_projected_gpu_s": len(finished) * tank_s,
+                        "left_cases_gpu_s": (len(runs) - len(finished)) * tank_s,
+                        "left_calibration_gpu_s": pending_calibration or 0.0,
                         "left_gpu_s": (len(runs) - len(finished)) * tank_s + (pending_calibration or 0.0),
                         "calibration_left": bool(pending_calibration)})
         rows.append(row)
@@ -287,12 +290,18 @@ def main(argv=None) -> int:
         measured, projected = sum(r["done_gpu_s"] for r in rows), sum(r["done_projected_gpu_s"] for r in rows)
         tank_s = {run.name: row["tank_gpu_s"] for row, runs in zip(rows, batches.values(), strict=True) for run in runs}
         unknown = len(set(done) - set(tank_s))
-        left = sum(r["left_gpu_s"] for r in rows) / 3600
+        left = sum(r["left_cases_gpu_s"] for r in rows) / 3600
+        left_calibrations = [r["left_calibration_gpu_s"] for r in rows if r["calibration_left"]]
         ratio = measured / projected if projected > 0 else float("nan")
+        # the cases apart from the calibrations, as the measured time has them: the grid's cases are the measured
+        # and, at the measured ratio, the projection of those left
         print(f"{a.table}: {n_done} of {n} cases done in {measured / 3600:.2f} GPU-hours measured (their batches' wall "
               f"time, calibrations not included), {projected / 3600:.2f} projected: measured / projected = {ratio:.3f}; "
               f"left: {n - n_done} cases, {left:.2f} GPU-hours projected"
-              + (f", {left * ratio:.2f} at the measured ratio" if math.isfinite(ratio) else "")
+              + (f", {left * ratio:.2f} at the measured ratio, so {measured / 3600 + left * ratio:.2f} GPU-hours of "
+                 "cases for the grid" if math.isfinite(ratio) else "")
+              + (f"; and {len(left_calibrations)} calibration{'s' if len(left_calibrations) > 1 else ''}, "
+                 f"{sum(left_calibrations) / 3600:.2f} GPU-hours projected" if left_calibrations else "; no calibration left")
               + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
         devices = table_devices(a.table)
         if len(set(devices.values())) > 1:  # one ratio over several cards would mix their speeds

@@ -47,7 +47,8 @@ equal shape, wave condition and damping.
 
 Depths and the flap's top (``flaps.hinge_height_m + flaps.length_m``) come from each condition's
 config, found as plot-sweep finds it (agents.plot_sweep.config_for). Writes ``conclusions.json`` and
-``conclusions.md`` (claim, verdict, evidence; below them the dual rows' ranges by condition, spacing and shape,
+``conclusions.md`` (the rows against the grid's cases where sweep.json beside TABLE gives them, as a grid
+still running has fewer; claim, verdict, evidence; below them the dual rows' ranges by condition, spacing and shape,
 agents.dual_ranges) into DIR (default: TABLE's folder), each whole. Exit codes:
 0 done (whatever the verdicts); 2 bad input (``owsc conclusions: error: ...``).
 """
@@ -55,6 +56,7 @@ agents.dual_ranges) into DIR (default: TABLE's folder), each whole. Exit codes:
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -405,10 +407,22 @@ def verdicts(rows: list[dict], scene) -> list[Verdict]:
     return [claim(rows, scene) for claim in CLAIMS]
 
 
-def markdown(results: list[Verdict], table: Path, rows: int, diverged: int) -> str:
+def grid_cases(table: Path) -> int | None:
+    """The cases of the grid TABLE's sweep runs (sweep.json next to it, ``cases``), or None where it has none."""
+    try:
+        cases = json.loads((Path(table).parent / "sweep.json").read_text())["cases"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return cases if isinstance(cases, int) and not isinstance(cases, bool) else None
+
+
+def markdown(results: list[Verdict], table: Path, rows: int, diverged: int, of_cases: int | None = None) -> str:
+    """The table of verdicts; ``of_cases``: the grid's cases, where the table is a sweep's still running."""
     word = {True: "holds", False: "does not hold", None: "not testable"}
+    of = f" of the grid's {of_cases} cases (sweep.json)" if of_cases is not None else ""
     lines = [f"# The paper's conclusions on `{table}`", "",
-             f"{rows} rows, {diverged} diverged (left out). Written by `owsc conclusions` (agents/conclusions.py).", "",
+             f"{rows} rows{of}, {diverged} diverged (left out). Written by `owsc conclusions` (agents/conclusions.py).",
+             "",
              "| # | claim | the paper | this table | evidence |", "|---:|---|---|---|---|"]
     lines += [f"| {i} | `{v.claim}` | {v.paper} | **{word[v.holds]}**{_but_not_at(v)} | {v.evidence} |"
               for i, v in enumerate(results, 1)]
@@ -443,12 +457,14 @@ def main(argv: list[str] | None = None) -> int:
 
     ok = healthy(rows)
     results = verdicts(ok, scene_source(table))
-    text = markdown(results, table, len(rows), len(rows) - len(ok))
+    of_cases = grid_cases(table)
+    text = markdown(results, table, len(rows), len(rows) - len(ok), of_cases)
     layouts, spacings = dual_ranges.by_layout(ok), dual_ranges.one_wavelength(ok)
     ranges = dual_ranges.markdown(layouts, spacings)
     out.mkdir(parents=True, exist_ok=True)
     output.write_text(out / "conclusions.md", text + ("\n" + ranges if ranges else ""))
-    output.write_json(out / "conclusions.json", {"table": str(table), "rows": len(rows), "diverged": len(rows) - len(ok),
+    output.write_json(out / "conclusions.json", {"table": str(table), "rows": len(rows), "grid_cases": of_cases,
+                                                 "diverged": len(rows) - len(ok),
                                                  "verdicts": [asdict(v) for v in results],
                                                  "dual_ranges": {"by_layout": layouts, "one_wavelength": spacings}})
     print(text, end="")

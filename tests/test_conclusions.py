@@ -132,6 +132,11 @@ def test_the_command_writes_the_table_of_verdicts(tmp_path, capsys):
     md = (tmp_path / "sweep" / "conclusions.md").read_text()
     assert md.count("**holds**") == len(CLAIMS) and "49 rows, 1 diverged" in md
     assert "rectangular has the best total power in 8 of 8" in capsys.readouterr().out
+    assert out["grid_cases"] is None  # no sweep.json beside the table
+    (tmp_path / "sweep" / "sweep.json").write_text(json.dumps({"grid": "grid.yaml", "cases": 60}))
+    assert cli.main(["conclusions", str(table)]) == 0
+    assert json.loads((tmp_path / "sweep" / "conclusions.json").read_text())["grid_cases"] == 60
+    assert "49 rows of the grid's 60 cases (sweep.json), 1 diverged" in (tmp_path / "sweep" / "conclusions.md").read_text()
 
 
 def test_bad_input_exits_2_naming_the_fault(tmp_path, capsys):

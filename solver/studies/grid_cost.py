@@ -121,7 +121,8 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
     ``done_gpu_s`` (measured), ``done_projected_gpu_s`` (this projection of the same cases), ``left_gpu_s``
     (the projection of its other cases, ``left_cases_gpu_s``, and of its calibration, ``left_calibration_gpu_s``,
     unless a done case shares that calibration or ``cache_dir``, a calibration cache as ``owsc sweep
-    --cache-dir``'s, holds it) and ``calibration_left`` (whether that calibration is counted there); ``calibration_cached``: whether ``cache_dir`` holds it.
+    --cache-dir``'s, holds it) and ``calibration_left`` (whether that calibration is counted there);
+    ``calibration_cached``: whether ``cache_dir`` holds it.
     ``batches``: ``grid_batches(grid)`` where the caller has it already (the rows follow its order)."""
     ref_cfg = build_scene(load_config(reference[0], list(reference[1]))).config
     step_factor = reference_steps / sound_bound_steps(ref_cfg)
@@ -301,7 +302,8 @@ def main(argv=None) -> int:
               + (f", {left * ratio:.2f} at the measured ratio, so {measured / 3600 + left * ratio:.2f} GPU-hours of "
                  "cases for the grid" if math.isfinite(ratio) else "")
               + (f"; and {len(left_calibrations)} calibration{'s' if len(left_calibrations) > 1 else ''}, "
-                 f"{sum(left_calibrations) / 3600:.2f} GPU-hours projected" if left_calibrations else "; no calibration left")
+                 f"{sum(left_calibrations) / 3600:.2f} GPU-hours projected" if left_calibrations
+                 else "; no calibration left")
               + (f"; {unknown} cases of the table are not in this grid" if unknown else ""))
         devices = table_devices(a.table)
         if len(set(devices.values())) > 1:  # one ratio over several cards would mix their speeds

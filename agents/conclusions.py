@@ -156,19 +156,22 @@ def _single_and_dual(rows):
 
 def rectangular_best(rows, scene=None) -> Verdict:
     paper = "The rectangular flap absorbs the most wave energy (section 5, 1)."
-    winners = {}
+    winners, short = {}, 0  # short: groups without every shape of the table (a grid still running)
+    shapes = {r["shape"] for r in rows}
     for key, group in _by(rows, "flaps", "spacing_wavelengths", "wave_condition").items():
         by_shape = _by(group, "shape")
         if len(by_shape) >= 2:
             winners[key] = max(by_shape, key=lambda s: _best(by_shape[s], "power_total_w"))[0]
+            short += len(by_shape) < len(shapes)
     if not winners:
         return Verdict("rectangular_best", paper, None, "no layout and condition with two shapes or more")
     tally = {s: list(winners.values()).count(s) for s in sorted(set(winners.values()))}
     k, n = tally.get("rectangular", 0), len(winners)
     others = ", ".join(f"{s} {c}" for s, c in tally.items() if s != "rectangular") or "none"
+    missing = f"; {short} of the groups without every one of the table's {len(shapes)} shapes" if short else ""
     return Verdict("rectangular_best", paper, _most(k, n),
-                   f"rectangular has the best total power in {k} of {n} layout-condition groups (others: {others})",
-                   {"groups": n, "best_shape_counts": tally})
+                   f"rectangular has the best total power in {k} of {n} layout-condition groups (others: {others})"
+                   + missing, {"groups": n, "best_shape_counts": tally, "groups_without_every_shape": short})
 
 
 def single_cf_at_most_half(rows, scene=None) -> Verdict:

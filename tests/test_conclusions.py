@@ -258,3 +258,16 @@ def test_a_tie_is_not_the_worst_and_a_spacing_is_missing_wherever_a_dual_row_has
     assert [r["one_wavelength_least"] for r in dual_ranges.one_wavelength(rows)] == [0, 0, 3]
     single = conclusions.dual_beats_single(rows, scene)
     assert single.counts["by_condition"]["wc1"] == [0, 12] and single.counts["conditions_against"] == ["wc1"]
+
+
+def test_claim_one_counts_the_groups_a_running_grid_leaves_without_every_shape():
+    """wc5's diamond pairs at 1.35 L left out: that group still counts (two shapes of three), and is said to lack
+    one; with every row the evidence says nothing of it."""
+    rows = grid(paper_like, shapes=("rectangular", "cylindrical", "diamond"))
+    whole = conclusions.rectangular_best(rows, scene)
+    assert whole.counts["groups_without_every_shape"] == 0 and "without every" not in whole.evidence
+    rows = [r for r in rows if not (r["shape"] == "diamond" and r["wave_condition"] == "wc5"
+                                    and r["spacing_wavelengths"] == 1.35)]
+    short = conclusions.rectangular_best(rows, scene)
+    assert short.counts["groups"] == whole.counts["groups"] == 8 and short.counts["groups_without_every_shape"] == 1
+    assert short.evidence.endswith("; 1 of the groups without every one of the table's 3 shapes")

@@ -362,17 +362,17 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
                             if r["power_total_w"] > 0 else None)  # the flaps' difference abs(P_I - P_II) / (P_I + P_II)
     if not gap:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
-    closest_other = {key: min((s for s in g if s != ONE_WAVELENGTH), key=g.get) for key, g in gap.items()}
-    apart = [key for key, g in gap.items() if g[ONE_WAVELENGTH] >= g[closest_other[key]]]
-    k = len(gap) - len(apart)
-    others = [f"{_case_label(key)} ({closest_other[key]:g} L least)" for key in apart]
+    closest = {key: one_wavelength_least(g) for key, g in gap.items()}  # as claim 5's least: a tie is not
+    k = sum(closest.values())
+    others = [f"{_case_label(key)} ({min((s for s in g if s != ONE_WAVELENGTH), key=g.get):g} L least)"
+              for key, g in gap.items() if not closest[key]]
     by_spacing = {}
     for g in gap.values():
         for spacing, v in g.items():
             by_spacing.setdefault(spacing, []).append(v)
     ranges = {_spacing(s): [min(vs), max(vs)] for s, vs in sorted(by_spacing.items())}
     spread = ", ".join(f"{name}: {lo:.2f}-{hi:.2f}" for name, (lo, hi) in ranges.items())
-    by_wc, against, by_wc_text = _by_condition(((key[1], key not in apart) for key in gap),
+    by_wc, against, by_wc_text = _by_condition(((key[1], hit) for key, hit in closest.items()),
                                                _spacings_missing(gap, rows))
     return Verdict("flaps_closest_at_one_wavelength", paper, _most(k, len(gap)),
                    f"the flaps' difference abs(P_I - P_II) / (P_I + P_II) is least at 1 L in {k} of {len(gap)} cases "

@@ -157,11 +157,10 @@ def project(grid: str, cfl: float | None = None, calibration_runs: int = CALIBRA
         if done is not None:
             finished = [r.name for r in runs if r.name in done]
             pending_calibration = calibration_s if calibration is None or calibration[0] not in made else 0.0
+            left_cases, left_calibration = (len(runs) - len(finished)) * tank_s, pending_calibration or 0.0
             row.update({"cases_done": len(finished), "done_gpu_s": sum(done[n] for n in finished),
-                        "done_projected_gpu_s": len(finished) * tank_s,
-                        "left_cases_gpu_s": (len(runs) - len(finished)) * tank_s,
-                        "left_calibration_gpu_s": pending_calibration or 0.0,
-                        "left_gpu_s": (len(runs) - len(finished)) * tank_s + (pending_calibration or 0.0),
+                        "done_projected_gpu_s": len(finished) * tank_s, "left_cases_gpu_s": left_cases,
+                        "left_calibration_gpu_s": left_calibration, "left_gpu_s": left_cases + left_calibration,
                         "calibration_left": bool(pending_calibration)})
         rows.append(row)
     return rows

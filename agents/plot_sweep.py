@@ -15,10 +15,14 @@ solver.running.output.write_png), a colour and marker per flap shape:
   other override of the grid). A submerged flap has no theory (the legend says so); nor has a condition
   without a config (a note). Where rows have the clean window's capture factor (the flap before the paddle
   returns its reflection), it is drawn beside them, dotted with hollow markers.
+- ``cf_dual_vs_damping.png`` (Figs. 8-10's pairs): dual, the pair's total capture factor against damping, a
+  panel per wave condition (down) and spacing (across), the single flap of the same shape and condition dashed
+  beside it (the paper draws them together: a pair above its single flap gains from the second flap).
 - ``power_per_flap.png`` (Figs. 11-13): dual, mean power of flap 0 (solid) and flap 1 (dashed) against
   damping, a panel per wave condition (down) and spacing (across).
-- ``dual_vs_single.png`` (Figs. 14-16): dual total power over twice the single power of the same shape,
-  condition and damping (1: no interaction; the paper plots this minus 1), panels as above.
+- ``dual_vs_single.png`` (Figs. 14-16): the paper's power increase of a pair, 100 (P_dual - P_single) /
+  P_single %, P_single the single flap's of the same shape, condition and damping, against damping, panels as
+  above; the line at 0 % marks a pair no better than one flap, the one at 100 % two isolated flaps.
 - ``one_wavelength.png`` (the paper's section 5, 3: one wavelength the worst spacing): dual, the total power of the
   1 L pair over the least of the other spacings' of the same shape, condition and damping, against damping, a
   panel per wave condition (below 1: 1 L the worst), one scale for all; hollow markers where the case lacks a
@@ -348,21 +352,50 @@ def plot_power_per_flap(dual: list[dict]):
     return fig
 
 
+def _single_reference(single: list[dict], column: str) -> dict[tuple, float]:
+    """``column`` of the single-flap rows by (shape, wave condition, damping): what a pair is set against."""
+    return {(r["shape"], r["wave_condition"], r["damping"]): r[column] for r in single}
+
+
+def plot_cf_dual_vs_damping(dual: list[dict], single: list[dict]):
+    """Figs. 8-10's pairs: a figure, or why there is none. One legend, beside the panels, serves them all."""
+    if not dual:
+        return "no dual-flap case"
+    ref = _single_reference(single, "capture_factor_total")
+    fig, panels = _condition_spacing_panels(dual)
+    kinds = {"pair": ("pair, total", {"ls": "-", "marker": "o"}), "single": ("single flap", {"ls": "--", "lw": 1})}
+    drawn = {"pair"}
+    for ax, title, rows in panels:
+        for (shape,), g in _by(rows, "shape").items():
+            st = _style(shape)
+            ax.plot([r["damping"] for r in g], [r["capture_factor_total"] for r in g], "-", label=f"{shape} pair", **st)
+            alone = [(r["damping"], ref[k]) for r in g if (k := (shape, r["wave_condition"], r["damping"])) in ref]
+            if alone:
+                ax.plot(*zip(*alone), "--", color=st["color"], lw=1, label=f"{shape} single flap")
+                drawn.add("single")
+        _finish(ax, title, "capture factor (total)", legend=False)
+    every = np.array(fig.axes)
+    _shared_legend(fig, every, every.size, sorted({r["shape"] for r in dual}, key=_key),
+                   [v for k, v in kinds.items() if k in drawn])
+    return fig
+
+
 def plot_dual_vs_single(dual: list[dict], single: list[dict]):
     """Figs. 14-16: a figure, or why there is none."""
     if not dual:
         return "no dual-flap case"
-    ref = {(r["shape"], r["wave_condition"], r["damping"]): r["power_total_w"] for r in single}
-    pairs = [{**r, "ratio": r["power_total_w"] / (2 * ref[k])}
+    ref = _single_reference(single, "power_total_w")
+    pairs = [{**r, "increase": 100.0 * (r["power_total_w"] / ref[k] - 1.0)}
              for r in dual if ref.get(k := (r["shape"], r["wave_condition"], r["damping"]), 0) > 0]
     if not pairs:
         return "no dual case has a single case of its shape, wave condition and damping with power > 0"
     fig, panels = _condition_spacing_panels(pairs)
     for ax, title, rows in panels:
-        ax.axhline(1.0, color="k", lw=0.8)
+        for level in (0.0, 100.0):  # no better than one flap; two isolated flaps
+            ax.axhline(level, color="k", lw=0.8)
         for (shape,), g in _by(rows, "shape").items():
-            ax.plot([r["damping"] for r in g], [r["ratio"] for r in g], "-", label=shape, **_style(shape))
-        _finish(ax, title, "P dual / (2 P single)")
+            ax.plot([r["damping"] for r in g], [r["increase"] for r in g], "-", label=shape, **_style(shape))
+        _finish(ax, title, "(P dual - P single) / P single (%)")
     return fig
 
 
@@ -495,6 +528,7 @@ def main(argv: list[str] | None = None) -> int:
         notes.append(f"{len(ok) - len(single) - len(dual)} rows of more than two flaps: not drawn")
     acc = accuracy(rows, other, (_name(table), _name(compare))) if other is not None else "no --compare table"
     figures = {"cf_vs_damping": lambda: plot_cf_vs_damping(single, theory_source(table, notes)),
+               "cf_dual_vs_damping": lambda: plot_cf_dual_vs_damping(dual, single),
                "power_per_flap": lambda: plot_power_per_flap(dual),
                "dual_vs_single": lambda: plot_dual_vs_single(dual, single),
                "one_wavelength": lambda: plot_one_wavelength(dual),

@@ -38,8 +38,8 @@ def test_every_figure_of_a_paper_like_table(tmp_path, capsys):
     out = tmp_path / "figs"
     assert cli.main(["plot-sweep", str(table), "--out", str(out)]) == 0
     meta = figures_json(out)
-    assert meta["written"] == ["cf_vs_damping.png", "power_per_flap.png", "dual_vs_single.png", "one_wavelength.png",
-                               "power_by_shape.png"]
+    assert meta["written"] == ["cf_vs_damping.png", "cf_dual_vs_damping.png", "power_per_flap.png", "dual_vs_single.png",
+                               "one_wavelength.png", "power_by_shape.png"]
     assert list(meta["skipped"]) == ["speed_accuracy.png"]
     assert (meta["rows"], meta["diverged"]) == (37, 1)
     for name in meta["written"]:
@@ -54,6 +54,7 @@ def test_without_dual_rows_figures_2_3_are_skipped(tmp_path, capsys):
     meta = figures_json(tmp_path)
     assert meta["written"] == ["cf_vs_damping.png", "power_by_shape.png"]
     assert (meta["skipped"]["power_per_flap.png"] == meta["skipped"]["dual_vs_single.png"]
+            == meta["skipped"]["cf_dual_vs_damping.png"]
             == meta["skipped"]["one_wavelength.png"] == "no dual-flap case")
     assert "power_per_flap.png skipped: no dual-flap case" in capsys.readouterr().out
     assert not (tmp_path / "power_per_flap.png").exists()
@@ -185,3 +186,26 @@ def test_a_table_no_sweep_writes_is_refused_by_both_commands(tmp_path, capsys):
             err = capsys.readouterr().err
             assert f"owsc {command}: error: " in err and expected in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_the_pairs_cf_beside_their_single_flap_and_the_papers_power_increase():
+    """cf_dual_vs_damping.png: a panel per condition and spacing, the pair's total CF solid and the single flap's
+    dashed; dual_vs_single.png: the paper's 100 (P_dual - P_single) / P_single, here 90 % (pairs of 1.1 p and
+    0.8 p against p), between the lines at 0 and 100 %."""
+    rows = [r for r in paper_rows() if not r["diverged"]]
+    single, dual = [r for r in rows if r["flaps"] == 1], [r for r in rows if r["flaps"] == 2]
+    fig = plot_sweep.plot_cf_dual_vs_damping(dual, single)
+    panels = {ax.get_title(): ax for ax in fig.axes}
+    assert set(panels) == {f"{wc}, spacing {s:g} L" for wc in ("wc4", "wc5") for s in (0.68, 1.0)}
+    lines = {ln.get_label(): ln for ln in panels["wc5, spacing 1 L"].get_lines()}
+    cf = {(r["shape"], r["damping"]): r["capture_factor_total"] for r in single if r["wave_condition"] == "wc5"}
+    assert list(lines["diamond single flap"].get_ydata()) == [cf["diamond", nu] for nu in (10.0, 40.0, 100.0)]
+    assert list(lines["diamond pair"].get_ydata()) == pytest.approx([1.9 * c for c in lines["diamond single flap"].get_ydata()])
+    assert lines["diamond single flap"].get_linestyle() == "--" and len(fig.legends) == 1
+    assert plot_sweep.plot_cf_dual_vs_damping([], single) == "no dual-flap case"
+    gain = plot_sweep.plot_dual_vs_single(dual, single)
+    ax = gain.axes[0]
+    assert ax.get_ylabel() == "(P dual - P single) / P single (%)"
+    curves = [ln for ln in ax.get_lines() if ln.get_label() in ("rectangular", "diamond")]
+    assert len(curves) == 2 and all(y == pytest.approx(90.0) for ln in curves for y in ln.get_ydata())
+    assert sorted(ln.get_ydata()[0] for ln in ax.get_lines() if ln not in curves) == [0.0, 100.0]

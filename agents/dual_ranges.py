@@ -11,8 +11,9 @@ of RATIOS:
   compares each shape's best over the dampings; this is the same comparison damping by damping).
 
 For each wave condition and shape (``one_wavelength``): the dampings with spacing 1 L and another (claim 5's
-cases), in how many of them the 1 L total is the least, and the range of the 1 L total over the least total
-of the other spacings.
+cases), in how many of them the 1 L total is the least, the range of the 1 L total over the least total
+of the other spacings, and, over the cases with every spacing of the table's dual rows, how often each spacing
+gives the largest total (the paper: "enhanced when d_s = 0.68 lambda or d_s = 1.35 lambda"; a tie counted apart).
 
 A ratio needs its partner row (the single flap of the same shape, condition and damping; the rectangular
 pair of the same condition, spacing and damping) and a denominator above zero. A ratio without one, or
@@ -25,7 +26,9 @@ verdicts, so the figures quoted from them can be rerun.
 
 from __future__ import annotations
 
-from .plot_sweep import _by, _key, cases_by_spacing, one_wavelength_least, over_the_others_least
+from collections import Counter
+
+from .plot_sweep import _by, _key, cases_by_spacing, dual_spacings, one_wavelength_least, over_the_others_least
 
 # ratio -> its column heading in the markdown
 RATIOS = {"dual_over_single": "dual / single", "dual_over_two_singles": "dual / (2 x single)",
@@ -67,21 +70,32 @@ def by_layout(rows: list[dict]) -> list[dict]:
     return out
 
 
+def best_spacing(totals: dict[float, float]) -> float | None:
+    """A case of cases_by_spacing: the spacing of its largest value, None where two spacings share it."""
+    top = max(totals.values())
+    best = [s for s, v in totals.items() if v == top]
+    return best[0] if len(best) == 1 else None
+
+
 def one_wavelength(rows: list[dict]) -> list[dict]:
     """Per (wave condition, shape) of the dual rows: ``cases``, the dampings with spacing 1 L and another (as
     claim 5 counts them: agents.plot_sweep.cases_by_spacing); ``one_wavelength_least``, those where the 1 L
     total is below every other spacing's; ``over_next_least``, the range of the 1 L total over the least of the
-    others' (None where every such least is zero)."""
+    others' (None where every such least is zero); ``best_spacing``, {spacing as text: the cases with every
+    spacing of the table's dual rows where it gives the largest total}, and ``tied``, those where two share it."""
     by_shape: dict[tuple, list[dict[float, float]]] = {}
     for (shape, wc, _), total in cases_by_spacing(rows, lambda r: r["power_total_w"]).items():
         by_shape.setdefault((wc, shape), []).append(total)
+    every = set(dual_spacings(rows))
     out = []
     for wc, shape in sorted(by_shape, key=lambda k: [_key(v) for v in k]):
         totals = by_shape[(wc, shape)]
         ratios = [r for t in totals if (r := over_the_others_least(t)) is not None]
+        best = Counter(best_spacing(t) for t in totals if set(t) == every)
         out.append({"wave_condition": wc, "shape": shape, "cases": len(totals),
                     "one_wavelength_least": sum(one_wavelength_least(t) for t in totals),
-                    "over_next_least": [min(ratios), max(ratios)] if ratios else None})
+                    "over_next_least": [min(ratios), max(ratios)] if ratios else None,
+                    "best_spacing": {f"{s:g}": best[s] for s in sorted(every) if best[s]}, "tied": best[None]})
     return out
 
 
@@ -90,6 +104,11 @@ def _cell(r: list[float] | None, digits: int = 2, count: int | None = None, of: 
         return "-"
     short = f" ({count} of {of})" if count is not None and of is not None and count < of else ""
     return f"{r[0]:.{digits}f}-{r[1]:.{digits}f}{short}"
+
+
+def _best_cell(r: dict) -> str:
+    parts = [f"{s} L: {n}" for s, n in r["best_spacing"].items()] + ([f"tied: {r['tied']}"] if r["tied"] else [])
+    return ", ".join(parts) or "-"
 
 
 def markdown(layouts: list[dict], spacings: list[dict]) -> str:
@@ -106,9 +125,10 @@ def markdown(layouts: list[dict], spacings: list[dict]) -> str:
         lines.append(f"| {r['wave_condition']} | {spacing} | {r['shape']} | {r['dampings']} | "
                      + " | ".join(_cell(r[k], DIGITS.get(k, 2), r["values"][k], r["dampings"]) for k in RATIOS) + " |")
     if spacings:
-        lines += ["", "## One wavelength against the least of the other spacings", "",
-                  "| condition | shape | dampings with 1 L and another | 1 L the least | 1 L total / the others' least |",
-                  "|---|---|---:|---:|---:|"]
+        lines += ["", "## The spacings: one wavelength against the least of the others, and the best", "",
+                  "| condition | shape | dampings with 1 L and another | 1 L the least | 1 L total / the others' least "
+                  "| the largest total, of the dampings with every spacing |",
+                  "|---|---|---:|---:|---:|---|"]
         lines += [f"| {r['wave_condition']} | {r['shape']} | {r['cases']} | {r['one_wavelength_least']} | "
-                  f"{_cell(r['over_next_least'])} |" for r in spacings]
+                  f"{_cell(r['over_next_least'])} | {_best_cell(r)} |" for r in spacings]
     return "\n".join(lines) + "\n"

@@ -85,3 +85,18 @@ def test_owsc_conclusions_writes_them_below_its_verdicts(tmp_path):
     assert "| wc3 | diamond | 2 | 2 | 0.82-0.83 |" in md
     out = json.loads((tmp_path / "sweep" / "conclusions.json").read_text())
     assert len(out["dual_ranges"]["by_layout"]) == 5 and len(out["dual_ranges"]["one_wavelength"]) == 2
+
+
+def test_the_best_spacing_over_the_cases_with_every_spacing_and_a_tie_apart():
+    """The rectangular pairs at 0.68 and 1.35 L tie at both dampings (1.5 and 1.4 of one flap); raised to 1.6 at
+    nu = 40, 1.35 L is the best there. The diamond, without 1.35 L, has no case with every spacing."""
+    spacing = {r["shape"]: r for r in dual_ranges.one_wavelength(table())}
+    assert (spacing["rectangular"]["best_spacing"], spacing["rectangular"]["tied"]) == ({}, 2)
+    assert (spacing["diamond"]["best_spacing"], spacing["diamond"]["tied"]) == ({}, 0)
+    rows = table()
+    for r in rows:
+        if r["case"] == "d_rectangular_40_1.35":
+            r.update(power_0_w=1.3 * 5.0, power_total_w=1.6 * 5.0)
+    rect = next(r for r in dual_ranges.one_wavelength(rows) if r["shape"] == "rectangular")
+    assert (rect["best_spacing"], rect["tied"]) == ({"1.35": 1}, 1)
+    assert "| 1.35 L: 1, tied: 1 |" in dual_ranges.markdown(dual_ranges.by_layout(rows), [rect])

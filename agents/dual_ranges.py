@@ -12,8 +12,9 @@ of RATIOS:
 
 For each wave condition and shape (``one_wavelength``): the dampings with spacing 1 L and another (claim 5's
 cases), in how many of them the 1 L total is the least, the range of the 1 L total over the least total
-of the other spacings, and, over the cases with every spacing of the table's dual rows, how often each spacing
-gives the largest total (the paper: "enhanced when d_s = 0.68 lambda or d_s = 1.35 lambda"; a tie counted apart).
+of the other spacings, and, among those cases that hold every spacing of the table's dual rows, how often each
+spacing gives the largest total (the paper: "enhanced when d_s = 0.68 lambda or d_s = 1.35 lambda"). As every
+claim here, strictly: a lead inside the run-to-run band counts; only an equal total is a tie, counted apart.
 
 A ratio needs its partner row (the single flap of the same shape, condition and damping; the rectangular
 pair of the same condition, spacing and damping) and a denominator above zero. A ratio without one, or
@@ -70,8 +71,8 @@ def by_layout(rows: list[dict]) -> list[dict]:
     return out
 
 
-def best_spacing(totals: dict[float, float]) -> float | None:
-    """A case of cases_by_spacing: the spacing of its largest value, None where two spacings share it."""
+def largest_spacing(totals: dict[float, float]) -> float | None:
+    """A case of cases_by_spacing: the spacing of its largest value, None where two or more share it."""
     top = max(totals.values())
     best = [s for s, v in totals.items() if v == top]
     return best[0] if len(best) == 1 else None
@@ -81,8 +82,9 @@ def one_wavelength(rows: list[dict]) -> list[dict]:
     """Per (wave condition, shape) of the dual rows: ``cases``, the dampings with spacing 1 L and another (as
     claim 5 counts them: agents.plot_sweep.cases_by_spacing); ``one_wavelength_least``, those where the 1 L
     total is below every other spacing's; ``over_next_least``, the range of the 1 L total over the least of the
-    others' (None where every such least is zero); ``best_spacing``, {spacing as text: the cases with every
-    spacing of the table's dual rows where it gives the largest total}, and ``tied``, those where two share it."""
+    others' (None where every such least is zero); ``best_spacing``, {spacing as text: those of the cases that
+    hold every spacing of the table's dual rows where it gives the largest total}, and ``tied``, those where two
+    or more share the largest."""
     by_shape: dict[tuple, list[dict[float, float]]] = {}
     for (shape, wc, _), total in cases_by_spacing(rows, lambda r: r["power_total_w"]).items():
         by_shape.setdefault((wc, shape), []).append(total)
@@ -91,7 +93,7 @@ def one_wavelength(rows: list[dict]) -> list[dict]:
     for wc, shape in sorted(by_shape, key=lambda k: [_key(v) for v in k]):
         totals = by_shape[(wc, shape)]
         ratios = [r for t in totals if (r := over_the_others_least(t)) is not None]
-        best = Counter(best_spacing(t) for t in totals if set(t) == every)
+        best = Counter(largest_spacing(t) for t in totals if set(t) == every)
         out.append({"wave_condition": wc, "shape": shape, "cases": len(totals),
                     "one_wavelength_least": sum(one_wavelength_least(t) for t in totals),
                     "over_next_least": [min(ratios), max(ratios)] if ratios else None,

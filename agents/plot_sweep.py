@@ -16,13 +16,15 @@ solver.running.output.write_png), a colour and marker per flap shape:
   without a config (a note). Where rows have the clean window's capture factor (the flap before the paddle
   returns its reflection), it is drawn beside them, dotted with hollow markers.
 - ``cf_dual_vs_damping.png`` (Figs. 8-10's pairs): dual, the pair's total capture factor against damping, a
-  panel per wave condition (down) and spacing (across), the single flap of the same shape and condition dashed
-  beside it (the paper draws them together: a pair above its single flap gains from the second flap).
+  panel per wave condition (down) and spacing (across), dashed beside it the single flap of the same shape,
+  condition and damping where the table has it (the paper draws them together: a pair above its single flap
+  gains from the second flap).
 - ``power_per_flap.png`` (Figs. 11-13): dual, mean power of flap 0 (solid) and flap 1 (dashed) against
   damping, a panel per wave condition (down) and spacing (across).
 - ``dual_vs_single.png`` (Figs. 14-16): the paper's power increase of a pair, 100 (P_dual - P_single) /
   P_single %, P_single the single flap's of the same shape, condition and damping, against damping, panels as
-  above; the line at 0 % marks a pair no better than one flap, the one at 100 % two isolated flaps.
+  above; the line at 0 % marks a pair no better than one flap, the one at 100 % two isolated flaps. A pair
+  whose single flap the table lacks, or whose single flap absorbed nothing, is left out.
 - ``one_wavelength.png`` (the paper's section 5, 3: one wavelength the worst spacing): dual, the total power of the
   1 L pair over the least of the other spacings' of the same shape, condition and damping, against damping, a
   panel per wave condition (below 1: 1 L the worst), one scale for all; hollow markers where the case lacks a
@@ -357,26 +359,31 @@ def _single_reference(single: list[dict], column: str) -> dict[tuple, float]:
     return {(r["shape"], r["wave_condition"], r["damping"]): r[column] for r in single}
 
 
+# The pairs' CF figure's kinds of curve, as CF_CURVES: one definition for the curves and the shared legend.
+PAIR_CURVES = {"pair": ("pair, total", {"ls": "-"}), "single": ("single flap", {"ls": "--", "lw": 1})}
+
+
 def plot_cf_dual_vs_damping(dual: list[dict], single: list[dict]):
     """Figs. 8-10's pairs: a figure, or why there is none. One legend, beside the panels, serves them all."""
     if not dual:
         return "no dual-flap case"
     ref = _single_reference(single, "capture_factor_total")
     fig, panels = _condition_spacing_panels(dual)
-    kinds = {"pair": ("pair, total", {"ls": "-", "marker": "o"}), "single": ("single flap", {"ls": "--", "lw": 1})}
     drawn = {"pair"}
     for ax, title, rows in panels:
         for (shape,), g in _by(rows, "shape").items():
             st = _style(shape)
-            ax.plot([r["damping"] for r in g], [r["capture_factor_total"] for r in g], "-", label=f"{shape} pair", **st)
+            ax.plot([r["damping"] for r in g], [r["capture_factor_total"] for r in g], label=f"{shape} pair",
+                    **PAIR_CURVES["pair"][1], **st)
             alone = [(r["damping"], ref[k]) for r in g if (k := (shape, r["wave_condition"], r["damping"])) in ref]
             if alone:
-                ax.plot(*zip(*alone), "--", color=st["color"], lw=1, label=f"{shape} single flap")
+                ax.plot(*zip(*alone), color=st["color"], label=f"{shape} single flap", **PAIR_CURVES["single"][1])
                 drawn.add("single")
         _finish(ax, title, "capture factor (total)", legend=False)
-    every = np.array(fig.axes)
-    _shared_legend(fig, every, every.size, sorted({r["shape"] for r in dual}, key=_key),
-                   [v for k, v in kinds.items() if k in drawn])
+    all_panels = np.array(fig.axes)  # hidden ones among them: the legend goes beside the figure
+    _shared_legend(fig, all_panels, all_panels.size, sorted({r["shape"] for r in dual}, key=_key),
+                   [(label, dict(style, marker="o" if kind == "pair" else None))
+                    for kind, (label, style) in PAIR_CURVES.items() if kind in drawn])
     return fig
 
 

@@ -48,7 +48,7 @@ def test_every_figure_of_a_paper_like_table(tmp_path, capsys):
     assert "1 of 37 rows" in capsys.readouterr().out
 
 
-def test_without_dual_rows_figures_2_3_are_skipped(tmp_path, capsys):
+def test_without_dual_rows_the_dual_figures_are_skipped(tmp_path, capsys):
     table = write(tmp_path, [r for r in paper_rows(dual=False) if r["wave_condition"] == "wc5"])
     assert plot_sweep.main([str(table)]) == 0  # --out: the table's folder
     meta = figures_json(tmp_path)
@@ -203,6 +203,11 @@ def test_the_pairs_cf_beside_their_single_flap_and_the_papers_power_increase():
     assert list(lines["diamond pair"].get_ydata()) == pytest.approx([1.9 * c for c in lines["diamond single flap"].get_ydata()])
     assert lines["diamond single flap"].get_linestyle() == "--" and len(fig.legends) == 1
     assert plot_sweep.plot_cf_dual_vs_damping([], single) == "no dual-flap case"
+    alone = plot_sweep.plot_cf_dual_vs_damping(dual, [r for r in single if r["shape"] != "diamond"])
+    labels = {ln.get_label() for ax in alone.axes for ln in ax.get_lines()}
+    assert "rectangular single flap" in labels and "diamond single flap" not in labels and "diamond pair" in labels
+    no_single = plot_sweep.plot_cf_dual_vs_damping(dual, [])
+    assert [t.get_text() for t in no_single.legends[0].get_texts()] == ["rectangular", "diamond", "pair, total"]
     gain = plot_sweep.plot_dual_vs_single(dual, single)
     ax = gain.axes[0]
     assert ax.get_ylabel() == "(P dual - P single) / P single (%)"

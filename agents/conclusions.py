@@ -63,7 +63,7 @@ from pathlib import Path
 
 from . import dual_ranges
 from .plot_sweep import (ONE_WAVELENGTH, _by, _key, _spacing, cases_by_spacing, config_for, dual_spacings, healthy,
-                         one_wavelength_least, read_table)
+                         least_other_spacing, one_wavelength_least, read_table)
 
 SINGLE_CF_LIMIT = 0.5  # a 2D body radiating symmetrically absorbs at most half the incident flux
 # Water within this of the flap's top is level with it: WC3-4's 0.448 m stands 3 mm over the 0.445 m flap,
@@ -238,8 +238,8 @@ def one_wavelength_worst(rows, scene=None) -> Verdict:
     paper = "A spacing of one wavelength is the worst: the flaps move in phase (section 5, 3)."
     cases = cases_by_spacing(rows, lambda r: r["power_total_w"])
     # the spacing of the least total; 1 L only where it is below every other (a tie is not the worst)
-    worst = {key: ONE_WAVELENGTH if one_wavelength_least(spacings) else
-             min((s for s in spacings if s != ONE_WAVELENGTH), key=spacings.get) for key, spacings in cases.items()}
+    worst = {key: ONE_WAVELENGTH if one_wavelength_least(spacings) else least_other_spacing(spacings)
+             for key, spacings in cases.items()}
     if not worst:
         return Verdict("one_wavelength_worst", paper, None, "no dual case with spacing 1 L and another")
     tally = {_spacing(s): list(worst.values()).count(s) for s in sorted(set(worst.values()))}
@@ -364,8 +364,7 @@ def flaps_closest_at_one_wavelength(rows, scene=None) -> Verdict:
         return Verdict("flaps_closest_at_one_wavelength", paper, None, "no dual case with spacing 1 L and another")
     closest = {key: one_wavelength_least(g) for key, g in gap.items()}  # as claim 5's least: a tie is not
     k = sum(closest.values())
-    others = [f"{_case_label(key)} ({min((s for s in g if s != ONE_WAVELENGTH), key=g.get):g} L least)"
-              for key, g in gap.items() if not closest[key]]
+    others = [f"{_case_label(key)} ({least_other_spacing(g):g} L least)" for key, g in gap.items() if not closest[key]]
     by_spacing = {}
     for g in gap.values():
         for spacing, v in g.items():

@@ -151,10 +151,15 @@ def dual_spacings(rows: list[dict]) -> list[float]:
     return sorted({r["spacing_wavelengths"] for r in rows if r["flaps"] == 2 and r["spacing_wavelengths"] is not None})
 
 
+def least_other_spacing(spacings: dict[float, float]) -> float:
+    """A case of cases_by_spacing: the spacing other than 1 L of the least value."""
+    return min((s for s in spacings if s != ONE_WAVELENGTH), key=spacings.get)
+
+
 def over_the_others_least(spacings: dict[float, float]) -> float | None:
     """A case of cases_by_spacing: its 1 L value over the least of its other spacings' (None where that least is
     not above zero)."""
-    least = min(v for s, v in spacings.items() if s != ONE_WAVELENGTH)
+    least = spacings[least_other_spacing(spacings)]
     return spacings[ONE_WAVELENGTH] / least if least > 0 else None
 
 

@@ -14,8 +14,8 @@ at the measured calibration's rate, once for the batches whose empty tank has th
 too short to calibrate. A calibration whose sibling tank (the same empty tank up to its length: the dual
 layouts of a condition after its single one) comes earlier in the grid starts from that sibling's factor
 and is counted as ``--sibling-calibration-runs`` runs (default 1: the guess lands within tolerance at once,
-as it did in all 17 such calibrations of WC1-6's dual layouts, at -0.18 to -1.44 % of H, against two runs
-for each of the 8 made without a sibling; benchmarks/RESULTS.md, sessions 50 and 53).
+as it did in all 18 such calibrations of WC1-6's dual layouts, at -0.18 to -1.44 % of H, against two runs
+for each of the 8 made without a sibling; benchmarks/RESULTS.md, sessions 50, 53 and 54).
 
 The defaults are the measured WC4 case (benchmarks/RESULTS.md, "The WC4 single-flap sweep at H/dp 15"):
 rectangular single flap, H/dp 15, DBC walls, one H100: 81,081 particles, 106,970 steps, 25.28 s a tank in
